@@ -63,7 +63,8 @@ SCHEMA: dict[str, dict[str, Spec]] = {
         "preview_horizon": Spec(float, 0.3, 3.0), "vx_max": Spec(float, 0.0, 1.5),
         "vx_min": Spec(float, -1.0, 0.0), "vy_max": Spec(float, 0.0, 1.0),
         "omega_max": Spec(float, 0.0, 360.0, deg=True), "pitch_min": Spec(float, -30.0, 0.0, deg=True),
-        "pitch_max": Spec(float, 0.0, 40.0, deg=True),
+        "pitch_max": Spec(float, 0.0, 40.0, deg=True), "accel_x": Spec(float, 0.05, 5.0),
+        "accel_y": Spec(float, 0.05, 5.0), "accel_omega": Spec(float, 5.0, 1440.0, deg=True),
     },
     "control": {"p_gain": Spec(float, 0.1, 50.0), "feed_forward": Spec(bool)},
     "balance": {
@@ -75,6 +76,8 @@ SCHEMA: dict[str, dict[str, Spec]] = {
         "max_correction": Spec(float, 0.0, 45.0, deg=True), "fall_angle": Spec(float, 10.0, 90.0, deg=True),
     },
 }
+# omnidirectional walking: [gait] keys that differ from the paper's scripted walks, and the lean
+SCHEMA["omni"] = {**SCHEMA["gait"], "trunk_pitch": Spec(float, 0.0, 20.0, deg=True)}
 _PER_TYPE = ("gait", "balance")  # sections robot_types.toml may override
 
 
@@ -134,6 +137,7 @@ def load_settings(robot_type: int = 0, user_file: str | Path | None = None,
     per_type = _read(types_path).get("type", {}).get(str(robot_type), {})
     _merge(values, sources, _regroup(per_type), f"{types_path} [type.{robot_type}]", _PER_TYPE)
     values.setdefault("robot", {})["type"] = robot_type
+    values.setdefault("omni", {})
     if user_file is not None:
         _merge(values, sources, _read(Path(user_file)), str(user_file))
     for dotted, value in (overrides or {}).items():

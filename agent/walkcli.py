@@ -10,7 +10,7 @@ from agent.cli import command
 from agent.embedded import EmbeddedServer
 from agent.errors import AgentError
 from agent.settings import load_settings
-from agent.walkrun import WalkReport, WalkSpec, run_walk
+from agent.walkrun import WalkReport, WalkSpec, run_walk, trunk_pitch
 
 EXIT_FELL = 3
 
@@ -18,7 +18,8 @@ EXIT_FELL = 3
 def _configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("walk", nargs="?", choices=("forward", "sideways", "turn"),
                    help="a scripted walk of the paper's section 5; omit for omnidirectional walking")
-    p.add_argument("--pitch", type=float, default=0.0, help="trunk pitch η in degrees (default 0)")
+    p.add_argument("--pitch", type=float, default=None,
+                   help="trunk pitch η in degrees (default: 0 for the paper's walks, [gait] omni_pitch otherwise)")
     p.add_argument("--type", type=int, default=0, choices=range(5), metavar="0..4", help="robot type")
     p.add_argument("--mode", choices=("coupled", "independent"), default="coupled",
                    help="hip yaw-pitch: one shared angle (the real NAO) or each hip free")
@@ -54,7 +55,7 @@ def walk(args: argparse.Namespace) -> int:
         raise ValueError(f"--seconds must be in (0, 600], got {args.seconds}")
     settings = load_settings(args.type, args.config)
     spec = WalkSpec(None if omni else args.walk, args.vx, args.vy, math.radians(args.omega),
-                    args.seconds, math.radians(args.pitch), args.mode)
+                    args.seconds, None if args.pitch is None else math.radians(args.pitch), args.mode)
     quiet = args.json
     say = (lambda m: print(m, file=sys.stderr)) if quiet else print
     what = args.walk or f"omnidirectional vx {args.vx} m/s vy {args.vy} m/s omega {args.omega} deg/s"
@@ -72,7 +73,8 @@ def walk(args: argparse.Namespace) -> int:
     if args.plot:
         from agent.plot import plot_walk
 
-        say(f"plot written to {plot_walk(report, args.plot, f'{what}, η = {args.pitch:g}°, type {args.type}')}")
+        eta = math.degrees(trunk_pitch(spec, settings))
+        say(f"plot written to {plot_walk(report, args.plot, f'{what}, η = {eta:g}°, type {args.type}')}")
     if args.json:
         print(report.json_line())
     return EXIT_FELL if report.fell else 0

@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from agent.behaviour.balance import Balance, BalanceGains, FallDetector
@@ -38,7 +38,7 @@ class WalkSpec:
     vy: float = 0.0  # m/s
     omega: float = 0.0  # rad/s
     seconds: float = 0.0
-    trunk_pitch: float = 0.0  # rad
+    trunk_pitch: float | None = None  # rad; None: 0 for the paper's walks, [gait] omni_pitch otherwise
     mode: str = "coupled"
 
 
@@ -69,20 +69,37 @@ class WalkReport:
         return json.dumps(self.as_json())
 
 
-def gait_config(settings: Settings) -> GaitConfig:
-    """GaitConfig from the [gait] settings (TOML keys are GaitConfig fields)."""
-    return GaitConfig(**dict(settings.section("gait")))
+def gait_config(settings: Settings, omni: bool = False) -> GaitConfig:
+    """GaitConfig from the [gait] settings (TOML keys are GaitConfig fields); ``omni`` applies the
+    [omni] overrides of omnidirectional walking on top."""
+    keys = dict(settings.section("gait"))
+    if omni:
+        keys.update((k, v) for k, v in settings.section("omni").items() if k != "trunk_pitch")
+    return GaitConfig(**keys)
+
+
+def trunk_pitch(spec: WalkSpec, settings: Settings) -> float:
+    """η of the walk: the spec's, else 0 for the paper's walks and ``omni.trunk_pitch`` otherwise."""
+    if spec.trunk_pitch is not None:
+        return spec.trunk_pitch
+    return 0.0 if spec.name is not None else float(settings.section("omni").get("trunk_pitch", 0.0))
 
 
 def make_generator(spec: WalkSpec, robot_type: int, settings: Settings) -> WalkGenerator:
-    """The gait for ``spec``; plans are validated before any motion (typed gait errors)."""
-    cfg = gait_config(settings)
+    """The gait for ``spec``; plans are validated before any motion (typed gait errors).
+
+    An omnidirectional walk holds its η, so its command envelope is validated at that η only
+    (after checking η against the configured ``[pitch_min, pitch_max]``)."""
+    cfg = gait_config(settings, omni=spec.name is None)
     model = f"rcss{robot_type}"
+    eta = trunk_pitch(spec, settings)
     if spec.name is not None:
         plan = paper_plan(spec.name, cfg, resolve(cfg, model).geo)
-        return WalkGenerator(model, cfg, spec.mode, plan, spec.trunk_pitch)  # type: ignore[arg-type]
-    gen = WalkGenerator(model, cfg, spec.mode, None, spec.trunk_pitch)  # type: ignore[arg-type]
-    gen_check = WalkGenerator(model, cfg, spec.mode, None, spec.trunk_pitch, validate=False)  # type: ignore[arg-type]
+        return WalkGenerator(model, cfg, spec.mode, plan, eta)  # type: ignore[arg-type]
+    WalkGenerator(model, cfg, "none", None, eta, validate=False)  # η out of the configured range → GaitError
+    cfg = replace(cfg, pitch_min=min(0.0, eta), pitch_max=max(0.0, eta))
+    gen = WalkGenerator(model, cfg, spec.mode, None, eta)  # type: ignore[arg-type]
+    gen_check = WalkGenerator(model, cfg, spec.mode, None, eta, validate=False)  # type: ignore[arg-type]
     gen_check.set_command(spec.vx, spec.vy, spec.omega)  # raises LimitError before any motion
     return gen
 

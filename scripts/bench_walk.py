@@ -52,14 +52,14 @@ def think_time(cycles: int) -> list[float]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--distance", type=float, default=20.0, help="m of forward walking per speed")
-    ap.add_argument("--speeds", default="0.3,0.35,0.4,0.5", help="commanded forward speeds (m/s)")
+    ap.add_argument("--speeds", default="0.4,0.5,0.6", help="commanded forward speeds (m/s)")
     ap.add_argument("--turn-rates", default="60,90,120", help="commanded turn rates (deg/s)")
     a = ap.parse_args()
     print("forward speed over the distance (embedded simulator, robot type 0, coupled hips):")
     best = 0.0
     for v in (float(s) for s in a.speeds.split(",")):
         secs = a.distance / v
-        over = {"gait.vx_max": max(v, 0.3), "gait.pitch_max": 5.0}
+        over = {"omni.vx_max": max(v, 0.6)}
         status, dx, dyaw, fell = _walk(WalkSpec(vx=v, seconds=secs), over, secs + 30)
         speed = dx / secs if not fell else 0.0
         print(f"  command {v:.2f} m/s for {secs:5.1f} s: {status:4s} {dx:7.2f} m, "

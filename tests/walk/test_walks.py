@@ -64,7 +64,7 @@ def test_independent_mode_walks(embedded: tuple[str, int, int]) -> None:
 
 
 def test_omnidirectional_3m_forward(embedded: tuple[str, int, int]) -> None:
-    r = run_walk(WalkSpec(vx=0.3, seconds=12.0), *embedded, max_seconds=60)
+    r = run_walk(WalkSpec(vx=0.5, seconds=10.0), *embedded, max_seconds=60)
     assert not r.fell, f"fell on its {r.fall_side}"
     assert r.measured is not None
     dx, dy, dyaw = r.measured
@@ -85,19 +85,24 @@ def test_real_server_paper_walk(name: str, pitch: float) -> None:
 
 def test_real_server_omnidirectional_3m() -> None:
     host, port, mport = real_server()
-    r = run_walk(WalkSpec(vx=0.3, seconds=12.0), host, port, mport, max_seconds=60)
+    r = run_walk(WalkSpec(vx=0.3, seconds=14.0), host, port, mport, max_seconds=60)
     assert not r.fell and r.measured is not None
     print(f"\nrcssserver3d omnidirectional: {r.measured[0]:.3f} m, {r.measured[0] / r.walk_seconds:.3f} m/s")
     assert r.measured[0] >= 3.0
 
 
 def test_fall_is_detected_and_the_robot_gets_up(embedded: tuple[str, int, int]) -> None:
-    """Walking at 0.5 m/s is beyond this gait (bench_walk.py): it falls; the runner reports the
-    side and the get-up for that side brings it back upright. (Should the gait ever walk 0.5 m/s,
-    pick a faster command here.)"""
+    """A walk the robot cannot keep up: 0.5 m/s with the paper's section-5 swing (minimum-jerk,
+    1.5 cm lift, upright trunk) and the soft servo of before the [omni] tuning (which walks it,
+    bench_walk.py). It falls; the runner reports the side and the get-up for that side brings it
+    back upright."""
     from agent.settings import load_settings
 
-    settings = load_settings(0, overrides={"gait.vx_max": 0.6, "gait.pitch_max": 5.0})
+    paper_swing = {"omni.step_duration": 0.24, "omni.double_support_ratio": 0.1, "omni.swing_ramp": 0.0,
+                   "omni.step_height": 0.015, "omni.trunk_pitch": 0.0, "omni.accel_x": 1.0,
+                   "control.p_gain": 7.5, "balance.damp_pitch_ankle": 0.5, "balance.damp_roll_ankle": 0.0,
+                   "balance.damp_roll_hip": 0.0}
+    settings = load_settings(0, overrides=paper_swing)
     lines: list[str] = []
     r = run_walk(WalkSpec(vx=0.5, seconds=6.0), *embedded, settings=settings, progress=lines.append)
     print("\n" + "\n".join(line for line in lines if not line.startswith("step")))
