@@ -302,26 +302,29 @@ class Perception:
 
 
 def fast_constructor(cls: type) -> Any:
-    """A positional constructor for a slots dataclass that skips ``__init__`` (parser hot path).
+    """A positional constructor for a frozen slots dataclass that skips ``__init__`` (parser hot path).
 
-    It sets the slots directly; the result is equal to ``cls(*args)`` for classes without
-    ``__post_init__`` or defaults that matter (all values here).
+    The result is equal to ``cls(*args)`` for classes without ``__post_init__`` (all of them here):
+    fields that are not ``__init__`` arguments get their plain default. A frozen ``__init__`` sets
+    each field with a slow ``object.__setattr__`` call; instead the fields are stored into an instance
+    of a plain twin class with the same slots (fast attribute stores), which then becomes a ``cls`` by
+    ``__class__`` assignment (allowed between classes of the same layout).
     """
-    names = [f.name for f in fields(cls) if f.init]
-    ns: dict[str, Any] = {"_new": object.__new__, "_cls": cls}
+    flds = fields(cls)
+    names = [f.name for f in flds if f.init]
+    twin = type(f"_{cls.__name__}Slots", (), {"__slots__": cls.__slots__, "__module__": cls.__module__})
+    object.__new__(twin).__class__ = cls  # TypeError here (at import) if the layouts differ
+    ns: dict[str, Any] = {"_new": object.__new__, "_twin": twin, "_cls": cls}
     body = []
-    binds = ["_new=_new", "_cls=_cls"]
-    for i, fl in enumerate(fields(cls)):
-        ns[f"_s{i}"] = getattr(cls, fl.name).__set__
-        binds.append(f"_s{i}=_s{i}")
+    for i, fl in enumerate(flds):
         if fl.init:
-            body.append(f"    _s{i}(o, {fl.name})\n")
+            body.append(f"    o.{fl.name} = {fl.name}\n")
         else:  # not an __init__ argument: its plain default
             ns[f"_d{i}"] = fl.default
-            binds.append(f"_d{i}=_d{i}")
-            body.append(f"    _s{i}(o, _d{i})\n")
-    args = ", ".join(names + binds)
-    src = f"def make({args}):\n    o = _new(_cls)\n{''.join(body)}    return o\n"
+            names.append(f"_d{i}=_d{i}")
+            body.append(f"    o.{fl.name} = _d{i}\n")
+    args = ", ".join([*names, "_new=_new", "_twin=_twin", "_cls=_cls"])
+    src = f"def make({args}):\n    o = _new(_twin)\n{''.join(body)}    o.__class__ = _cls\n    return o\n"
     exec(src, ns)  # noqa: S102 - fixed template, names come from the dataclass fields
     make = ns["make"]
     make.__doc__ = f"Fast positional constructor of {cls.__name__}."

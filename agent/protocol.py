@@ -129,25 +129,27 @@ def _rx(pattern: str) -> re.Pattern[str]:
     return re.compile(pattern, re.ASCII)
 
 
+#: One character of a name: ``[^\s()]`` (ASCII \s) spelled as ranges, which re compiles to a bitmap.
+_C = r"[\x00-\x08\x0e-\x1f!-'*-\U0010ffff]"
 _T = r"[-+.0-9A-Za-z]++"  # number token; float() decides (no "_", unlike float's own syntax)
 _TC = r"(" + _T + r")"
-_NM = r"[^\s()]++"
+_NM = _C + "++"
 _NMC = r"(" + _NM + r")"
 _POL = r"\(pol " + _T + r" " + _T + r" " + _T + r"\)"
 _POLC = r"\(pol " + _TC + r" " + _TC + r" " + _TC + r"\)"
-_PSUB = r" \((?:team|id) [^\s()]+\)"
+_PSUB = r" \((?:team|id) " + _C + r"+\)"
 _SEE_ITEM = (
     r"\(L " + _POL + r" " + _POL + r"\)"
     r"|\(P(?:" + _PSUB + r")*+(?: \(" + _NM + r" " + _POL + r"\))*+\)"
     r"|\(" + _NM + r" " + _POL + r"\)"
 )
-_GS_ITEM = r" \((?:unum|team|sl|sr|t|pm) [^\s()]+\)"
+_GS_ITEM = r" \((?:unum|team|sl|sr|t|pm) " + _C + r"+\)"
 _HJ = r"\(HJ \(n " + _NM + r"\) \(ax " + _T + r"\)\)"
 _FRP = (
     r"\(FRP \(n " + _NM + r"\) \(c " + _T + r" " + _T + r" " + _T + r"\) \(f "
     + _T + r" " + _T + r" " + _T + r"\)\)"
 )
-_HEAR = r"\(hear [^\s()]* " + _NM + r" " + _NM + r" " + _NM + r"\)"
+_HEAR = r"\(hear " + _C + r"* " + _NM + r" " + _NM + r" " + _NM + r"\)"
 _SEE_BODY = r"(?:(?:" + _SEE_ITEM + r")(?: (?:" + _SEE_ITEM + r"))*+)?"  # "(See )" when empty
 _SEE = r"\(See " + _SEE_BODY + r"\)"
 _GYR = r"\(GYR \(n " + _NMC + r"\) \(rt " + _TC + r" " + _TC + r" " + _TC + r"\)\)"
@@ -171,7 +173,7 @@ _CANONICAL = _rx(
     r"\(time \(now " + _TC + r"\)\)"
     r"\(GS (?:\(unum " + _I + r"\) \(team " + _NMC + r"\) )?"
     r"\(sl " + _I + r"\) \(sr " + _I + r"\) \(t " + _TC + r"\) \(pm " + _NMC + r"\)\)"
-    r"((?:\(hear [^\s()]* " + _T + r" " + _T + r" " + _NM + r"\))*+)"
+    r"((?:\(hear " + _C + r"* " + _T + r" " + _T + r" " + _NM + r"\))*+)"
     + _GYR + _ACC + _JS
     + r"(?:(\(See )"
     r"(?P<pa>" + _PG + r"(?: " + _PG + r")*+)?"
@@ -190,14 +192,14 @@ _VALID = _rx(
 _F_HJ = _rx(r"\(HJ \(n " + _NMC + r"\) \(ax " + _TC + r"\)\)")
 _F_TIME = _rx(r"\(time \(now " + _TC + r"\)\)")
 _F_GS = _rx(r"\(GS((?:" + _GS_ITEM + r")*+)\)")
-_F_GS_ITEM = _rx(r"\((\w+) ([^\s()]+)\)")
+_F_GS_ITEM = _rx(r"\((\w+) (" + _C + r"+)\)")
 _F_GYR = _rx(_GYR)
 _F_ACC = _rx(_ACC)
 _F_FRP = _rx(
     r"\(FRP \(n " + _NMC + r"\) \(c " + _TC + r" " + _TC + r" " + _TC + r"\) \(f "
     + _TC + r" " + _TC + r" " + _TC + r"\)\)"
 )
-_F_HEAR = _rx(r"\(hear ([^\s()]*) " + _NMC + r" " + _NMC + r" " + _NMC + r"\)")
+_F_HEAR = _rx(r"\(hear (" + _C + r"*) " + _NMC + r" " + _NMC + r" " + _NMC + r"\)")
 _hear_make = fast_constructor(Hear)
 _F_SEE = _rx(r"\(See (" + _SEE_BODY + r")\)")
 _F_SEE_ITEM = _rx(
@@ -205,7 +207,7 @@ _F_SEE_ITEM = _rx(
     r"|\(P((?:" + _PSUB + r")*+(?: \(" + _NM + r" " + _POL + r"\))*+)\)"
     r"|\(" + _NMC + r" " + _POLC + r"\)"
 )
-_F_P_ITEM = _rx(r"\((team|id) ([^\s()]+)\)|\(" + _NMC + r" " + _POLC + r"\)")
+_F_P_ITEM = _rx(r"\((team|id) (" + _C + r"+)\)|\(" + _NMC + r" " + _POLC + r"\)")
 _INT = _rx(r"[-+]?[0-9]+")
 _NUM_TOKEN = _rx(_T)
 
@@ -307,25 +309,20 @@ def _canonical(m: re.Match[str]) -> Perception:
     f = float
     g = m.groups()
     (t, unum, side, sl, sr, gt, pm, hear_s, gn, gx, gy, gz, an, ax, ay, az) = g[:16]
-    see, pa, st, pb, ln = g[49:54]
     feet: dict[str, FootPressure] = {}
-    js = g[16]
-    for bases in ((17, 25, 33, 41), (55, 63, 71, 79)):  # the FRP groups of both HJ/FRP spans
-        if bases[0] == 55:
-            js += g[54]
-        for b in bases:  # an absent FRP group means no later one either
+    js = ""
+    for run in (16, 54):  # the two HJ/FRP spans: an HJ run, then up to 4 times FRP + HJ run
+        js += g[run]
+        for b in range(run + 1, run + 33, 8):  # an absent FRP group means no later one either
             n = g[b]
             if n is None:
                 break
-            feet[n] = _foot(n, f(g[b + 1]), f(g[b + 2]), f(g[b + 3]), f(g[b + 4]), f(g[b + 5]),
-                            f(g[b + 6]))
+            feet[n] = _foot(n, *map(f, g[b + 1 : b + 7]))
             js += g[b + 7]
     if js:
         toks = js[7:-2].replace(") (ax ", " ").replace("))(HJ (n ", " ").split(" ")
-        names = toks[0::2]
-        degs = list(map(f, toks[1::2]))
-        deg = dict(zip(names, degs, strict=True))
-        rad = dict(zip(names, map(_DEG.__mul__, degs), strict=True))
+        deg = dict(zip(toks[0::2], map(f, toks[1::2]), strict=True))
+        rad = {k: v * _DEG for k, v in deg.items()}
     else:
         deg, rad = {}, {}
     return _perception(
@@ -336,16 +333,17 @@ def _canonical(m: re.Match[str]) -> Perception:
         MappingProxyType(rad),
         MappingProxyType(deg),
         MappingProxyType(feet),
-        None if see is None else _vision_canonical(pa, st, pb, ln),
+        None if g[49] is None else _vision_canonical(*g[50:54]),
         _hears(hear_s) if hear_s else (),
         (),
     )
 
 
 def _vision_canonical(pa: str | None, st: str | None, pb: str | None, ln: str | None) -> Vision:
+    f = float
     if ln:
         t = ln[8:-2].replace(") (pol ", " ").replace(")) (L (pol ", " ").split(" ")
-        lines = tuple(map(float, t))
+        lines = tuple(map(f, t))
     else:
         lines = ()
     ball = None
@@ -355,44 +353,29 @@ def _vision_canonical(pa: str | None, st: str | None, pb: str | None, ln: str | 
         t = st[1:-2].replace(" (pol ", " ").replace(")) (", " ").split(" ")
         names = tuple(t[0::4])
         del t[0::4]
-        vals = tuple(map(float, t))
-        if names[-1] == "B" and "B" not in names[:-1]:  # the usual order: goals, flags, ball
-            ball = _polar(*vals[-3:])
-            names = names[:-1]
-            vals = vals[:-3]
-        elif "B" in names:
-            i = len(names) - 1 - names[::-1].index("B")
-            ball = _polar(*vals[3 * i : 3 * i + 3])
-            keep = [k for k, n in enumerate(names) if n != "B"]
-            names = tuple(names[k] for k in keep)
-            vals = tuple(v for k in keep for v in vals[3 * k : 3 * k + 3])
-    players: tuple[SeenPlayer, ...] = ()
-    if pa or pb:
-        teams = []
-        unums = []
-        counts = []
-        bodies = []
-        for text in (pa, pb):
-            if text:
-                for piece in text.split("(P ")[1:]:
-                    k = piece.index(") (id ")
-                    k2 = piece.index(") ", k + 6)
-                    teams.append(piece[6:k])
-                    unums.append(int(piece[k + 6 : k2]))
-                    body = piece[k2 + 2 :].rstrip(" ")[:-1]
-                    counts.append(body.count(" (pol "))
-                    bodies.append(body)
-        q = " ".join(bodies)[1:-2].replace(" (pol ", " ").replace(")) (", " ").split(" ")
-        pnames = q[0::4]
-        del q[0::4]
-        pvals = tuple(map(float, q))
-        out = []
-        i = 0
-        for team, unum, n in zip(teams, unums, counts, strict=True):
-            out.append(_player(team, unum, tuple(pnames[i : i + n]), pvals[3 * i : 3 * (i + n)]))
-            i += n
-        players = tuple(out)
-    return _vision_make(ball, names, vals, lines, players, ())
+        vals = tuple(map(f, t))
+        if "B" in names:
+            if names[-1] == "B" and "B" not in names[:-1]:  # the usual order: goals, flags, ball
+                ball = _polar(*vals[-3:])
+                names = names[:-1]
+                vals = vals[:-3]
+            else:
+                i = len(names) - 1 - names[::-1].index("B")
+                ball = _polar(*vals[3 * i : 3 * i + 3])
+                keep = [k for k, n in enumerate(names) if n != "B"]
+                names = tuple(names[k] for k in keep)
+                vals = tuple(v for k in keep for v in vals[3 * k : 3 * k + 3])
+    players: list[SeenPlayer] = []
+    for text in (pa, pb):
+        if text:
+            for piece in text.split("(P (team ")[1:]:  # "T) (id N) (part (pol d h v)) …)" + " "
+                team, _, rest = piece.partition(") (id ")
+                unum, _, body = rest.partition(") (")
+                q = body.rstrip(") ").replace(" (pol ", " ").replace(")) (", " ").split(" ")
+                pnames = tuple(q[0::4])
+                del q[0::4]
+                players.append(_player(team, int(unum), pnames, tuple(map(f, q))))
+    return _vision_make(ball, names, vals, lines, tuple(players), ())
 
 
 def _fast(p: str) -> Perception:
@@ -433,7 +416,7 @@ def _fast(p: str) -> Perception:
 # --------------------------------------------------------------------------------------------
 # General path: any S-expressions
 
-_TOKEN = _rx(r"\(|\)|[^\s()]+")
+_TOKEN = _rx(r"\(|\)|" + _C + r"+")
 
 
 def parse_sexprs(payload: bytes | str, max_depth: int = MAX_DEPTH) -> list[SExpr]:
