@@ -1,8 +1,9 @@
 """Benchmark of walking on the embedded simulator: speed, turn rate and the agent's think time.
 
-Prints: the forward speed reached without falling over 20 m of omnidirectional walking (goal
-≥ 0.5 m/s), the turn rate in place (goal ≥ 90°/s), and the agent's think time per cycle
-(parse + gait + solve + encode, goal ≤ 1 ms median). Ground truth from the monitor stream.
+Prints: the forward speed reached without falling over (at least) 20 m of omnidirectional walking
+(goal ≥ 0.5 m/s; the distance covered over the commanded time, ramps included), the turn rate in
+place (goal ≥ 90°/s), and the agent's think time per cycle (parse + gait + solve + encode, goal
+≤ 1 ms median). Ground truth from the monitor stream.
 """
 
 from __future__ import annotations
@@ -52,19 +53,21 @@ def think_time(cycles: int) -> list[float]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--distance", type=float, default=20.0, help="m of forward walking per speed")
-    ap.add_argument("--speeds", default="0.4,0.5,0.6", help="commanded forward speeds (m/s)")
+    ap.add_argument("--speeds", default="0.4,0.5,0.55,0.6", help="commanded forward speeds (m/s)")
     ap.add_argument("--turn-rates", default="60,90,120", help="commanded turn rates (deg/s)")
     a = ap.parse_args()
-    print("forward speed over the distance (embedded simulator, robot type 0, coupled hips):")
+    print(f"forward speed over at least {a.distance:g} m (embedded simulator, robot type 0, coupled hips):")
     best = 0.0
     for v in (float(s) for s in a.speeds.split(",")):
-        secs = a.distance / v
+        secs = 1.2 * a.distance / v  # the robot covers a little less than commanded: walk long enough
         over = {"omni.vx_max": max(v, 0.6)}
         status, dx, dyaw, fell = _walk(WalkSpec(vx=v, seconds=secs), over, secs + 30)
         speed = dx / secs if not fell else 0.0
+        enough = dx >= a.distance
         print(f"  command {v:.2f} m/s for {secs:5.1f} s: {status:4s} {dx:7.2f} m, "
-              f"heading {math.degrees(dyaw):+6.1f} deg -> {speed:.3f} m/s")
-        if not fell:
+              f"heading {math.degrees(dyaw):+6.1f} deg -> {speed:.3f} m/s"
+              f"{'' if enough or fell else f' (short of {a.distance:g} m: not counted)'}")
+        if not fell and enough:
             best = max(best, speed)
     print(f"forward speed reached without falling: {best:.3f} m/s (goal >= 0.5)")
     best_turn = 0.0
