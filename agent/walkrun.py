@@ -296,7 +296,8 @@ def start_position(spec: WalkSpec, robot: Any) -> tuple[float, float, float, boo
 
 
 GETUP_SETTLE_CYCLES = 50  # stand still this long after the motion before judging it
-GETUP_MAX_SECONDS = 20.0  # the motion, its wait to lie still and one retry
+GETUP_RETRIES = 3  # a get-up from the front can end on the back: retry for the side it lies on
+GETUP_MAX_SECONDS = 40.0  # the motions, their waits to lie still and the retries
 
 
 def _get_up(conn: Connection, p: Perception, robot_type: int, side: str, truth: Truth,
@@ -304,7 +305,7 @@ def _get_up(conn: Connection, p: Perception, robot_type: int, side: str, truth: 
     """Play the get-up for ``side``, then hold the crouch; upright at the end → True."""
     from agent.behaviour.getup import GetUp
 
-    motion = GetUp(robot_type, side)
+    motion = GetUp(robot_type, side, retries=GETUP_RETRIES)
     say(f"getting up from the {side} ({motion.duration:.1f} s motion)")
     detector = FallDetector(math.radians(50.0))
     for _ in range(int(GETUP_MAX_SECONDS / 0.02)):  # the motion waits for the robot to lie still

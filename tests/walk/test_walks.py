@@ -93,15 +93,13 @@ def test_real_server_omnidirectional_3m() -> None:
 
 def test_fall_is_detected_and_the_robot_gets_up(embedded: tuple[str, int, int]) -> None:
     """A walk the robot cannot keep up: 0.5 m/s with the paper's section-5 swing (minimum-jerk,
-    1.5 cm lift, upright trunk) and the soft servo of before the [omni] tuning (which walks it,
-    bench_walk.py). It falls; the runner reports the side and the get-up for that side brings it
-    back upright."""
+    1.5 cm lift, upright trunk; the tuned [omni] swing walks it, bench_walk.py). It falls on its
+    front; the runner reports the side, and the get-up (this fall needs a retry: the front motion
+    leaves it on its back) brings it back upright."""
     from agent.settings import load_settings
 
     paper_swing = {"omni.step_duration": 0.24, "omni.double_support_ratio": 0.1, "omni.swing_ramp": 0.0,
-                   "omni.step_height": 0.015, "omni.trunk_pitch": 0.0, "omni.accel_x": 1.0,
-                   "control.p_gain": 7.5, "balance.damp_pitch_ankle": 0.5, "balance.damp_roll_ankle": 0.0,
-                   "balance.damp_roll_hip": 0.0}
+                   "omni.step_height": 0.015, "omni.trunk_pitch": 0.0, "omni.accel_x": 1.0}
     settings = load_settings(0, overrides=paper_swing)
     lines: list[str] = []
     r = run_walk(WalkSpec(vx=0.5, seconds=6.0), *embedded, settings=settings, progress=lines.append)
