@@ -279,6 +279,17 @@ def _layout(rtype: int) -> tuple[str, np.ndarray, tuple[tuple[int, int, str | No
     return fmt, np.array(order, dtype=np.intp), tuple(strings)  # type: ignore[arg-type]
 
 
+class _FrpFormats(dict):
+    """FRP format string per foot/toe name."""
+
+    def __missing__(self, name: str) -> str:
+        f = self[name] = f"(FRP (n {name}) (c %.2f %.2f %.2f) (f %.2f %.2f %.2f))"
+        return f
+
+
+_FRP_FMT = _FrpFormats()
+
+
 def _finite(a: np.ndarray) -> list[float]:
     # a finite sum means every value is finite; an overflowing sum of finite values only
     # costs the no-op below
@@ -299,11 +310,7 @@ def percept(world: World, obs: Observer, game: GameInfo, now: float, *, report_u
           f"(pm {game.play_mode}))")
     vals: list[object] = [now if math.isfinite(now) else 0.0, gs, "".join(hears)]
     vals += _finite(world.sensor_values(key)[order])
-    frp = {}
-    for f in world.foot_forces(key):
-        c = _finite(np.concatenate([f.point, f.force]))
-        frp[f.name] = (f"(FRP (n {f.name}) (c {c[0]:.2f} {c[1]:.2f} {c[2]:.2f}) "
-                       f"(f {c[3]:.2f} {c[4]:.2f} {c[5]:.2f}))")
+    frp = {name: _FRP_FMT[name] % tuple(c) for name, c in world.foot_force_values(key)}
     see_text = vision or ""
     for pos, kind, name in strings:
         vals.insert(pos, frp.get(name, "") if kind == 1 else see_text)  # type: ignore[arg-type]

@@ -62,6 +62,8 @@ ALL_BITS = (1 << (MAX_ROBOTS + 1)) - 1
 
 _EFC3 = np.arange(3)
 _GRAVITY_UP = np.array([0.0, 0.0, GRAVITY])
+_sum = np.add.reduce
+_SIDES = np.array([[-1.0], [1.0]])  # sign of a contact force on (geom1, geom2)
 #: the ufunc behind np.clip for float arrays with both bounds (without its Python wrappers)
 _clip = getattr(getattr(np, "_core", None), "umath", np).clip
 
@@ -91,9 +93,13 @@ class _RobotState:
         self.rtype = rtype
         self.spec = rb.robot_type(rtype)
         n = len(self.spec.joints)
+        # targets, qref, prev_vel and acc are views into the World's arrays of every robot
+        # (rebound on each model build)
         self.targets = np.zeros(n)
-        self.qref: np.ndarray | None = None  # integrated commanded angle (creep correction)
-        self.prev_vel: np.ndarray | None = None  # None: the first step after creation
+        self.qref = np.zeros(n)  # integrated commanded angle (creep correction)
+        self.ref_ok = False  # False: qref restarts from the current angles at the next step
+        self.prev_vel = np.zeros(3)
+        self.has_prev = False  # False: the first step after creation
         self.acc = np.zeros(3)
         self.saved: tuple[np.ndarray, np.ndarray] | None = None  # (qpos, qvel) across rebuilds
         # filled by World._bind
@@ -191,7 +197,8 @@ class World:
         self._next_key = 1
         self._time = 0.0
         self._ball_saved: tuple[np.ndarray, np.ndarray] | None = None
-        self._frp_cache: dict[int, list[FootForce]] | None = None
+        self._frp_cache: dict[int, list[tuple[str, list[float]]]] | None = None
+        self._frp_arrays: list[tuple[int, np.ndarray, np.ndarray]] = []
         self._build()
 
     # ------------------------------------------------------------------ model management
@@ -227,8 +234,13 @@ class World:
                 self._frp_owner[g] = (r.key, name, bid)
                 self._frp_order.append(g)
         self._robot_geom_set = {g for r in robots for g in r.geom_ids.values()}
-        self._frp_mask = np.zeros(m.ngeom, dtype=bool)
-        self._frp_mask[list(self._frp_owner)] = True
+        # FRP slot of every geom (index into _frp_order; len(_frp_order): not a foot/toe) and
+        # the slots' owners (robot key, FRP name, body id)
+        self._frp_slot = np.full(m.ngeom, len(self._frp_order), dtype=int)
+        self._frp_slot[self._frp_order] = np.arange(len(self._frp_order))
+        self._frp_slot_of = {g: i for i, g in enumerate(self._frp_order)}
+        self._frp_info = [self._frp_owner[g] for g in self._frp_order]
+        self._frp_bids = np.array([i[2] for i in self._frp_info], dtype=int)
         if self._ball_saved is not None:
             d.qpos[self._ball_q : self._ball_q + 7] = self._ball_saved[0]
             d.qvel[self._ball_d : self._ball_d + 6] = self._ball_saved[1]
@@ -239,9 +251,49 @@ class World:
                 d.qpos[qa], d.qvel[da] = r.saved
         d.time = self._time
         self._frp_cache = None
+        self._bind_all(robots)
         self._apply_targets()
         mujoco.mj_forward(m, d)
         self._good = (d.qpos.copy(), d.qvel.copy())
+
+    def _bind_all(self, robots: list[_RobotState]) -> None:
+        """Arrays over every robot (robot after robot) for the per-cycle motor and ACC work;
+        each robot's targets, qref, prev_vel and acc become views into them."""
+        d = self.data
+        self._bad_qacc = d.warning[mujoco.mjtWarning.mjWARN_BADQACC]
+        self._ball_xfrc = d.xfrc_applied[self._ball_body, :3]
+        self._ball_v = d.qvel[self._ball_d : self._ball_d + 3]
+        ends = np.cumsum([len(r.qadr) for r in robots], dtype=int)
+        total = int(ends[-1]) if robots else 0
+        self._qadr = np.concatenate([r.qadr for r in robots]) if robots else np.zeros(0, int)
+        self._vadr = np.concatenate([r.vadr for r in robots]) if robots else np.zeros(0, int)
+        self._vqadr = np.concatenate([r.vqadr for r in robots]) if robots else np.zeros(0, int)
+        self._low = np.concatenate([r.low for r in robots]) if robots else np.zeros(0)
+        self._high = np.concatenate([r.high for r in robots]) if robots else np.zeros(0)
+        self._targets = np.zeros(total)
+        self._qref = np.zeros(total)
+        self._prev = np.zeros((len(robots), 3))
+        self._acc = np.zeros((len(robots), 3))
+        for k, r in enumerate(robots):
+            sl = slice(int(ends[k]) - len(r.qadr), int(ends[k]))
+            self._targets[sl] = r.targets
+            r.targets = self._targets[sl]
+            self._qref[sl] = r.qref
+            r.qref = self._qref[sl]
+            self._prev[k] = r.prev_vel
+            r.prev_vel = self._prev[k]
+            self._acc[k] = r.acc
+            r.acc = self._acc[k]
+        self._root_v = np.array([[r.root_d, r.root_d + 1, r.root_d + 2] for r in robots],
+                                dtype=int).reshape(-1, 3)
+        self._torso = np.array([r.body_ids["torso"] for r in robots], dtype=int)
+        self._ref_reset = not all(r.ref_ok for r in robots)
+        self._all_prev = all(r.has_prev for r in robots)
+
+    def _restart_ref(self, r: _RobotState) -> None:
+        """The motor reference of ``r`` restarts from its angles at the next step."""
+        r.ref_ok = False
+        self._ref_reset = True
 
     def _bind(self, r: _RobotState) -> None:
         m, p = self.model, r.prefix
@@ -375,7 +427,7 @@ class World:
         d.qpos[r.root_q + 3 : r.root_q + 7] = qnew
         d.qvel[r.root_d : r.root_d + 6] = 0.0
         d.qvel[r.dadr] = 0.0
-        r.qref = None
+        self._restart_ref(r)
         self._frp_cache = None
         mujoco.mj_kinematics(m, d)
         # a robot placed with parts below the ground (types 1 and 3 after a beam: soles 2.2 /
@@ -401,7 +453,7 @@ class World:
         for i, j in enumerate(r.spec.joints):
             if j.perceptor in angles:
                 self.data.qpos[r.qadr[i]] = angles[j.perceptor]
-        r.qref = None
+        self._restart_ref(r)
         mujoco.mj_kinematics(self.model, self.data)
 
     def set_ball(self, pos: tuple[float, float, float] | None = None,
@@ -417,50 +469,65 @@ class World:
 
     # ------------------------------------------------------------------ stepping
     def _apply_targets(self) -> None:
-        d = self.data
-        for r in self._robots.values():
-            q = d.qpos[r.qadr]
-            if r.qref is None:
-                r.qref = q.copy()
-            cmd = r.targets + HOLD_GAIN * (r.qref - q)
-            d.qvel[r.vadr] = cmd
-            d.qpos[r.vqadr] = 0.0
+        # every robot at once: the same elementwise operations as robot by robot
+        qpos = self.data.qpos
+        if self._ref_reset:
+            for r in self._robots.values():
+                if not r.ref_ok:
+                    r.qref[:] = qpos[r.qadr]
+                    r.ref_ok = True
+            self._ref_reset = False
+        q = qpos[self._qadr]
+        self.data.qvel[self._vadr] = self._targets + HOLD_GAIN * (self._qref - q)
+        qpos[self._vqadr] = 0.0
 
     def _advance_refs(self) -> None:
+        q = self.data.qpos[self._qadr]
+        ref = self._qref + self._targets * CYCLE
+        _clip(_clip(ref, q - HOLD_SLACK, q + HOLD_SLACK), self._low, self._high, out=self._qref)
+
+    def _update_acc(self) -> None:
+        """ACC of every robot from the velocity change of the previous step (one 3x3
+        matrix-vector product per robot, as before)."""
+        if not self._robots:
+            return
         d = self.data
-        for r in self._robots.values():
-            q = d.qpos[r.qadr]
-            ref = (q if r.qref is None else r.qref) + r.targets * CYCLE
-            r.qref = _clip(_clip(ref, q - HOLD_SLACK, q + HOLD_SLACK), r.low, r.high)
+        v = d.qvel[self._root_v]
+        a = (v - self._prev) / CYCLE + _GRAVITY_UP
+        acc = (d.xmat[self._torso].reshape(-1, 3, 3).transpose(0, 2, 1) @ a[:, :, None])[:, :, 0]
+        if not self._all_prev:
+            for k, r in enumerate(self._robots.values()):
+                if not r.has_prev:
+                    acc[k] = 0.0  # created in free fall
+                    r.has_prev = True
+            self._all_prev = True
+        self._acc[:] = acc
+        self._prev[:] = v
 
     def step(self) -> None:
         """Advance one 20 ms cycle (several substeps)."""
         m, d = self.model, self.data
         # ACC is computed before the step from the velocity change of the previous step
-        for r in self._robots.values():
-            v = d.qvel[r.root_d : r.root_d + 3].copy()
-            if r.prev_vel is None:
-                r.acc = np.zeros(3)  # created in free fall
-            else:
-                rot = d.xmat[r.body_ids["torso"]].reshape(3, 3)
-                r.acc = rot.T @ ((v - r.prev_vel) / CYCLE + _GRAVITY_UP)
-            r.prev_vel = v
-        bv = d.qvel[self._ball_d : self._ball_d + 3]
-        d.xfrc_applied[self._ball_body, :3] = -BALL_DRAG * bv
+        self._update_acc()
+        np.multiply(self._ball_v, -BALL_DRAG, out=self._ball_xfrc)
         self._apply_targets()
-        bad_before = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
+        bad_before = self._bad_qacc.number
         mujoco.mj_step(m, d, nstep=SUBSTEPS)
         self._frp_cache = None
         self._time += CYCLE
         self._advance_refs()
-        reset = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number != bad_before
-        if reset or not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
-            d.qpos[:] = self._good[0]
-            d.qvel[:] = 0.0
+        qpos, qvel = d.qpos, d.qvel
+        # a finite sum means every value is finite (an overflowing sum only costs the full check)
+        reset = self._bad_qacc.number != bad_before or (
+            not math.isfinite(_sum(qpos) + _sum(qvel))
+            and not (np.isfinite(qpos).all() and np.isfinite(qvel).all()))
+        if reset:
+            qpos[:] = self._good[0]
+            qvel[:] = 0.0
             d.qacc_warmstart[:] = 0.0
             mujoco.mj_forward(m, d)
         else:
-            self._good = (d.qpos.copy(), d.qvel.copy())
+            self._good = (qpos.copy(), qvel.copy())
         d.time = self._time
 
     @property
@@ -565,35 +632,67 @@ class World:
 
     def foot_forces(self, key: int) -> list[FootForce]:
         """FRP of every foot/toe in contact, in the order of the robot's bodies."""
-        if self._frp_cache is None:
-            self._frp_cache = self._all_foot_forces()
-        return self._frp_cache.get(key, [])
+        self._foot_cache()
+        info = self._frp_info
+        return [FootForce(info[sl][1], p, f) for sl, p, f in self._frp_arrays if info[sl][0] == key]
 
-    def _foot_sums_scalar(self, n: int) -> dict[int, list]:
-        """Per FRP geom: summed force (3), force-weighted point sums (3), weight; plain loop."""
-        owner = self._frp_owner
+    def foot_force_values(self, key: int) -> list[tuple[str, list[float]]]:
+        """``foot_forces`` as (name, [point x y z, force x y z]) with non-finite values as 0
+        (for the wire; cached until the next step or placement)."""
+        return self._foot_cache().get(key, [])
+
+    def _foot_cache(self) -> dict[int, list[tuple[str, list[float]]]]:
+        c = self._frp_cache
+        if c is None:
+            self._frp_arrays = feet = self._all_foot_forces()
+            c = {}
+            info = self._frp_info
+            isfinite = math.isfinite
+            for sl, p, f in feet:
+                v = p.tolist() + f.tolist()
+                if not isfinite(sum(v)):
+                    v = [x if isfinite(x) else 0.0 for x in v]
+                key, name, _ = info[sl]
+                lst = c.get(key)
+                if lst is None:
+                    lst = c[key] = []
+                lst.append((name, v))
+            self._frp_cache = c
+        return c
+
+    def _foot_sums_scalar(self, n: int) -> dict[int, list[float]]:
+        """Per FRP slot in contact: summed force (3), force-weighted point sums (3), weight,
+        contact after contact (plain loop)."""
+        slot_of = self._frp_slot_of
         con = self.data.contact
         geoms = con.geom[:n].tolist()
         adrs = con.efc_address[:n].tolist()
-        frames = pos = None
-        ef = self.data.efc_force
-        sums: dict[int, list] = {}
+        rows = []
         for c in range(n):
             g1, g2 = geoms[c]
-            if (g1 not in owner and g2 not in owner) or adrs[c] < 0:
-                continue
-            if frames is None:
-                frames, pos = con.frame[:n].tolist(), con.pos[:n].tolist()
-            a = adrs[c]
-            fn, t1, t2 = float(ef[a]), float(ef[a + 1]), float(ef[a + 2])
-            fr = frames[c]
+            if (g1 in slot_of or g2 in slot_of) and adrs[c] >= 0:
+                rows.append(c)
+        sums: dict[int, list[float]] = {}
+        if not rows:
+            return sums
+        lo = min(adrs[c] for c in rows)
+        ef = self.data.efc_force[lo : max(adrs[c] for c in rows) + 3].tolist()
+        frames, pos = con.frame[:n].tolist(), con.pos[:n].tolist()
+        sqrt = math.sqrt
+        for c in rows:
+            a = adrs[c] - lo
+            fn, t1, t2 = ef[a], ef[a + 1], ef[a + 2]
+            fr, p = frames[c], pos[c]
             fw = (fr[0] * fn + fr[3] * t1 + fr[6] * t2, fr[1] * fn + fr[4] * t1 + fr[7] * t2,
                   fr[2] * fn + fr[5] * t1 + fr[8] * t2)  # force of geom1 on geom2, world
-            mag = math.sqrt(fw[0] * fw[0] + fw[1] * fw[1] + fw[2] * fw[2])
-            p = pos[c]
+            mag = sqrt(fw[0] * fw[0] + fw[1] * fw[1] + fw[2] * fw[2])
+            g1, g2 = geoms[c]
             for g, sign in ((g1, -1.0), (g2, 1.0)):
-                if g in owner:
-                    acc = sums.setdefault(g, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+                sl = slot_of.get(g)
+                if sl is not None:
+                    acc = sums.get(sl)
+                    if acc is None:
+                        acc = sums[sl] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
                     acc[0] += sign * fw[0]
                     acc[1] += sign * fw[1]
                     acc[2] += sign * fw[2]
@@ -603,76 +702,71 @@ class World:
                     acc[6] += mag
         return sums
 
-    def _foot_sums_numpy(self, n: int) -> dict[int, list]:
-        """``_foot_sums_scalar`` with the per-contact arithmetic in numpy (elementwise, so the
-        same roundings; the sums are still added one contact after the other)."""
-        owner = self._frp_owner
-        con = self.data.contact
-        geom = con.geom[:n]
+    def _foot_sums_numpy(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """``_foot_sums_scalar`` in numpy: (slots in contact, increasing; their sums). The
+        per-contact arithmetic is elementwise (the same roundings) and ``np.add.at`` adds in
+        index order, contact after contact, like the loop."""
+        d = self.data
+        con = d.contact
+        nslot = len(self._frp_order)
+        idx = self._frp_slot[con.geom[:n]]  # (n, 2); nslot: not a foot/toe
         adr = con.efc_address[:n]
-        mask = self._frp_mask
-        sel = np.nonzero((mask[geom[:, 0]] | mask[geom[:, 1]]) & (adr >= 0))[0]
-        sums: dict[int, list] = {}
-        if not sel.size:
-            return sums
-        e = self.data.efc_force[adr[sel][:, None] + _EFC3]  # normal, tangent 1, tangent 2
-        fr = con.frame[sel]
-        fw = fr[:, 0:3] * e[:, 0:1] + fr[:, 3:6] * e[:, 1:2] + fr[:, 6:9] * e[:, 2:3]
+        if adr.min() < 0:  # contacts without constraint rows: no force
+            bad = adr < 0
+            if bad.all():
+                return np.zeros(0, dtype=int), np.zeros((0, 7))
+            idx[bad] = nslot
+            adr = np.where(bad, adr.max(), adr)
+        # contacts of no foot are computed too (and added to the spare row nslot)
+        e = d.efc_force[adr[:, None] + _EFC3]  # normal, tangent 1, tangent 2
+        p = con.frame[:n].reshape(n, 3, 3) * e[:, :, None]
+        fw = p[:, 0] + p[:, 1] + p[:, 2]  # force of geom1 on geom2, world
         sq = fw * fw
         mag = np.sqrt(sq[:, 0] + sq[:, 1] + sq[:, 2])[:, None]
-        rows = np.concatenate([fw, mag * con.pos[sel], mag], axis=1).tolist()
-        for (g1, g2), (x, y, z, mx, my, mz, mg) in zip(geom[sel].tolist(), rows, strict=True):
-            if g1 in owner:  # the force on geom1 is minus that on geom2
-                acc = sums.get(g1)
-                if acc is None:
-                    acc = sums[g1] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-                acc[0] -= x
-                acc[1] -= y
-                acc[2] -= z
-                acc[3] += mx
-                acc[4] += my
-                acc[5] += mz
-                acc[6] += mg
-            if g2 in owner:
-                acc = sums.get(g2)
-                if acc is None:
-                    acc = sums[g2] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-                acc[0] += x
-                acc[1] += y
-                acc[2] += z
-                acc[3] += mx
-                acc[4] += my
-                acc[5] += mz
-                acc[6] += mg
-        return sums
+        rows = np.empty((n, 2, 7))  # per contact: the rows of geom1, geom2
+        np.multiply(fw[:, None, :], _SIDES, out=rows[:, :, 0:3])  # on geom1: minus
+        rows[:, :, 3:6] = (mag * con.pos[:n])[:, None, :]
+        rows[:, :, 6:7] = mag[:, None, :]
+        sums = np.zeros((nslot + 1, 7))
+        flat = idx.reshape(-1)
+        np.add.at(sums, flat, rows.reshape(-1, 7))
+        hit = np.zeros(nslot + 1, dtype=bool)
+        hit[flat] = True
+        present = hit[:nslot].nonzero()[0]
+        return present, sums[present]
 
-    def _all_foot_forces(self) -> dict[int, list[FootForce]]:
+    def _all_foot_forces(self) -> list[tuple[int, np.ndarray, np.ndarray]]:
+        """(FRP slot, force-weighted contact point, summed force) of every foot/toe in contact,
+        points and forces in the part frame, slots increasing (robot by robot, body order)."""
         d = self.data
         n = d.ncon
-        if n == 0:
-            return {}
+        if n == 0 or not self._frp_order:
+            return []
         # both ways give bit-identical results; numpy pays off from about 20 contacts / 4 feet
-        sums = self._foot_sums_scalar(n) if n < 20 else self._foot_sums_numpy(n)
-        owner = self._frp_owner
-        present = [g for g in self._frp_order if g in sums]
-        if not present:
-            return {}
-        out: dict[int, list[FootForce]] = {}
-        if len(present) < 4:
-            for g in present:
-                key, name, bid = owner[g]
-                acc = sums[g]
-                rot = d.xmat[bid].reshape(3, 3)
-                body = d.xpos[bid]
-                pw = np.array(acc[3:6]) / acc[6] if acc[6] > 1e-12 else body
-                out.setdefault(key, []).append(
-                    FootForce(name, rot.T @ (pw - body), rot.T @ np.array(acc[0:3]))
-                )
-            return out
+        if n < 20:
+            sums = self._foot_sums_scalar(n)
+            if not sums:
+                return []
+            present_l = sorted(sums)
+            if len(present_l) < 4:
+                out = []
+                for sl in present_l:
+                    acc = sums[sl]
+                    bid = self._frp_info[sl][2]
+                    rot = d.xmat[bid].reshape(3, 3)
+                    body = d.xpos[bid]
+                    pw = np.array(acc[3:6]) / acc[6] if acc[6] > 1e-12 else body
+                    out.append((sl, rot.T @ (pw - body), rot.T @ np.array(acc[0:3])))
+                return out
+            present = np.array(present_l, dtype=int)
+            accs = np.array([sums[sl] for sl in present_l])
+        else:
+            present, accs = self._foot_sums_numpy(n)
+            if not present.size:
+                return []
         # every foot at once: the same elementwise operations and one 3x3 matrix-vector
         # product per foot
-        accs = np.array([sums[g] for g in present])
-        bids = [owner[g][2] for g in present]
+        bids = self._frp_bids[present]
         rot_t = d.xmat[bids].reshape(-1, 3, 3).transpose(0, 2, 1)
         body = d.xpos[bids]
         weight = accs[:, 6]
@@ -682,7 +776,4 @@ class World:
             pw[~ok] = body[~ok]
         points = (rot_t @ (pw - body)[:, :, None])[:, :, 0]
         forces = (rot_t @ accs[:, 0:3, None])[:, :, 0]
-        for k, g in enumerate(present):
-            key, name, _ = owner[g]
-            out.setdefault(key, []).append(FootForce(name, points[k], forces[k]))
-        return out
+        return list(zip(present.tolist(), points, forces, strict=True))
