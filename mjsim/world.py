@@ -24,6 +24,10 @@ Physics choices (rcssserver3d uses ODE with one 0.02 s ``dWorldStep`` per cycle)
 * Ball: radius 0.042 m, mass 0.026 kg, linear drag 0.01 N/(m/s) as in ball.rsg; rolling
   friction 0.006 m fitted to the trainer run upstream ((ball (vel 2 0 0)) rolls 0.54 m in
   0.5 s there, 0.55 m here).
+* Collision midphase (BVH) off: the only body with several geoms is the static world (plane,
+  goals, walls), where the tree costs more than the bounding-sphere tests it saves. MuJoCo
+  sorts the midphase's contacts into the order of the plain pair loop, so the contacts and the
+  physics are the same either way (checked bit for bit).
 * Every state is checked after stepping; a non-finite value restores the last good state with
   zero velocities (NaN never reaches the wire).
 
@@ -159,7 +163,7 @@ def _world_xml(robots: list[_RobotState]) -> str:
   <option timestep="{TIMESTEP}" gravity="0 0 {-GRAVITY}" integrator="Euler"
           cone="elliptic" solver="Newton" iterations="50" ls_iterations="20"
           tolerance="1e-8" noslip_iterations="{NOSLIP}">
-    <flag energy="disable"/>
+    <flag energy="disable" midphase="disable"/>
   </option>
   <size memory="{4 + len(robots)}M"/>
   <visual><headlight ambient="0.45 0.45 0.45" diffuse="0.6 0.6 0.6"/></visual>
