@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
+from functools import partial
 from types import MappingProxyType
 from typing import Any, Union
 
@@ -217,10 +218,11 @@ class SeenPlayer:
 class Vision:
     """``See``: ball, landmarks (flags, goal posts, any other named point), lines, players.
 
-    Everything is parsed when the message is; landmarks and lines are stored flat as sent
+    Everything is validated when the message is parsed; landmarks and lines are stored flat as sent
     (``landmark_names``/``landmark_values``: d h v each; ``line_values``: d1 h1 v1 d2 h2 v2 each)
-    and :attr:`landmarks` / :attr:`lines` give them as values, built on first use. Items of an
-    unknown form are kept in ``unknown``.
+    and :attr:`landmarks` / :attr:`lines` give them as values, built on first use. The parser may
+    leave ``line_values`` deferred (see :func:`deferrable`): its numbers are then converted on first
+    read. Items of an unknown form are kept in ``unknown``.
     """
 
     ball: Polar | None
@@ -264,6 +266,30 @@ class Vision:
     def goal_posts(self) -> dict[str, Polar]:
         """The goal posts seen (G1L, G2L, G1R, G2R)."""
         return {k: p for k, p in self.landmarks.items() if k in GOAL_POST_NAMES}
+
+
+def deferrable(cls: type, name: str) -> None:
+    """Let the field ``name`` of the slots dataclass ``cls`` hold a deferred value.
+
+    A deferred value is a :func:`functools.partial` that produces the real one; the field calls it
+    on first read and keeps the result, so every reader, ``==``, ``repr``, hashing and pickling only
+    ever see real values. The parser defers numbers that may never be read (vision lines) after
+    validating them: the call cannot fail.
+    """
+    slot = cls.__dict__[name]  # the member descriptor of the slot
+    get, put = slot.__get__, slot.__set__
+
+    def read(self: Any) -> Any:
+        value = get(self)
+        if type(value) is partial:
+            value = value()
+            put(self, value)
+        return value
+
+    setattr(cls, name, property(read, put, doc=f"``{name}`` (computed on first read if deferred)"))
+
+
+deferrable(Vision, "line_values")
 
 
 @dataclass(frozen=True, slots=True)

@@ -4,7 +4,8 @@
 path validates the whole message against the exact grammar the server prints with one regular
 expression and then extracts values with a few ``findall`` passes; anything else (other spacing,
 unknown tags, extra fields) goes through a general S-expression parser that keeps unknown tags.
-Both paths give equal results; malformed input raises :class:`ParseError` and nothing else.
+Both paths give equal results; malformed input raises :class:`ParseError` and nothing else. The
+canonical path leaves the numbers of the vision lines as validated text, converted on first read.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import math
 import re
 import struct
 from collections.abc import Iterable, Mapping
+from functools import partial
 from types import MappingProxyType
 from typing import Any
 
@@ -157,7 +159,11 @@ _ACC = r"\(ACC \(n " + _NMC + r"\) \(a " + _TC + r" " + _TC + r" " + _TC + r"\)\
 _OBJ = r"\(" + _NM + r" " + _POL + r"\)"
 # (a part named "P" would look like the start of a player group to the splitting below)
 _PG = r"\(P \(team " + _NM + r"\) \(id [0-9]+\)(?: (?!\(P )" + _OBJ + r")++\)"
-_LINE = r"\(L " + _POL + r" " + _POL + r"\)"
+#: A number float() always accepts; the numbers of canonical lines have this form, so converting
+#: them can wait until the lines are read (nan, exponents, ".5" etc. take the _VALID path).
+_NUM = r"[-+]?+[0-9]++\.?+[0-9]*+"
+_POLN = r"\(pol " + _NUM + r" " + _NUM + r" " + _NUM + r"\)"
+_LINE = r"\(L " + _POLN + r" " + _POLN + r"\)"
 _HJS = r"((?:" + _HJ + r")*+)"
 _FRP_C = (
     r"\(FRP \(n " + _NMC + r"\) \(c " + _TC + r" " + _TC + r" " + _TC + r"\) \(f "
@@ -296,12 +302,13 @@ def _vision_fast(body: str) -> Vision:
 
 
 def _hears(text: str) -> tuple[Hear, ...]:
-    """Hear elements whose time and direction already matched the number token pattern."""
+    """The hear run of a canonical message: "(hear team time direction text)…", single spaces."""
     f = float
-    return tuple([
-        _hear_make(team, f(t), None if d == "self" else f(d), msg)
-        for team, t, d, msg in _F_HEAR.findall(text)
-    ])
+    out = []
+    for h in text[6:-1].split(")(hear "):
+        team, t, d, msg = h.split(" ")
+        out.append(_hear_make(team, f(t), None if d == "self" else f(d), msg))
+    return tuple(out)
 
 
 def _canonical(m: re.Match[str]) -> Perception:
@@ -339,13 +346,14 @@ def _canonical(m: re.Match[str]) -> Perception:
     )
 
 
+def _line_values(ln: str) -> tuple[float, ...]:
+    """d1 h1 v1 d2 h2 v2 of each line of a canonical See line run (``_NUM`` numbers)."""
+    return tuple(map(float, ln[8:-2].replace(") (pol ", " ").replace(")) (L (pol ", " ").split(" ")))
+
+
 def _vision_canonical(pa: str | None, st: str | None, pb: str | None, ln: str | None) -> Vision:
     f = float
-    if ln:
-        t = ln[8:-2].replace(") (pol ", " ").replace(")) (L (pol ", " ").split(" ")
-        lines = tuple(map(f, t))
-    else:
-        lines = ()
+    lines = partial(_line_values, ln) if ln else ()  # converted on first read (always valid)
     ball = None
     names: tuple[str, ...] = ()
     vals: tuple[float, ...] = ()

@@ -7,8 +7,9 @@ Messages come from the recordings in tests/fixtures/rcssserver3d-0.7.3:
     recorded message, toe FRP/HJ elements (§7.1);
   * ``no-vision``: a typical non-vision cycle.
 Each figure is the best of several timing rounds (least disturbed by other processes). The parse
-converts every number and validates everything; vision lines, landmarks and player parts are kept
-flat and their value objects are built on first use: "+views" also builds all of them.
+validates everything and converts every number but those of the vision lines (converted on first
+read of ``line_values``); lines, landmarks and player parts are kept flat and their value objects
+are built on first use: "+views" also converts and builds all of them.
 
     python scripts/bench_protocol.py [--rounds 7] [--number 5000]
 """
