@@ -324,7 +324,7 @@ def _canonical(m: re.Match[str]) -> Perception:
             n = g[b]
             if n is None:
                 break
-            feet[n] = _foot(n, *map(f, g[b + 1 : b + 7]))
+            feet[n] = _foot(n, f(g[b + 1]), f(g[b + 2]), f(g[b + 3]), f(g[b + 4]), f(g[b + 5]), f(g[b + 6]))
             js += g[b + 7]
     if js:
         toks = js[7:-2].replace(") (ax ", " ").replace("))(HJ (n ", " ").split(" ")
@@ -340,7 +340,7 @@ def _canonical(m: re.Match[str]) -> Perception:
         MappingProxyType(rad),
         MappingProxyType(deg),
         MappingProxyType(feet),
-        None if g[49] is None else _vision_canonical(*g[50:54]),
+        None if g[49] is None else _vision_canonical(g[50], g[51], g[52], g[53]),
         _hears(hear_s) if hear_s else (),
         (),
     )
