@@ -105,30 +105,15 @@ _min = np.minimum.reduce
 _clip = getattr(getattr(np, "_core", None), "umath", np).clip
 
 
-def _polar(local: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Distance, horizontal and vertical angle (deg) of head-frame points (n x 3)."""
-    d = np.sqrt(np.einsum("ij,ij->i", local, local))
+def _polar(local: np.ndarray) -> np.ndarray:
+    """Distance, horizontal and vertical angle (deg) of head-frame points (n x 3), n x 3."""
+    out = np.empty(local.shape)
+    d = out[:, 0]
+    np.sqrt(np.einsum("ij,ij->i", local, local), out=d)
     h = np.degrees(np.arctan2(local[:, 1], local[:, 0])) - 90.0
-    h = np.where(h < -180.0, h + 360.0, h)
-    v = np.degrees(np.arcsin(_clip(local[:, 2] / np.maximum(d, 1e-12), -1.0, 1.0)))
-    return d, h, v
-
-
-def _noisy(d: np.ndarray, h: np.ndarray, v: np.ndarray,
-           rng: np.random.Generator | None) -> list[str]:
-    vals_a = np.empty((d.size, 3))
-    vals_a[:, 0] = d
-    vals_a[:, 1] = h
-    vals_a[:, 2] = v
-    if rng is not None and d.size:
-        z = rng.standard_normal((d.size, 3)) * _SIGMAS
-        z[:, 0] *= d / 100.0
-        vals_a += z
-    n = vals_a.shape[0]
-    if n == 0:
-        return []
-    flat = _finite(vals_a.reshape(-1))
-    return (_POL_FMT * n % tuple(flat)).split("\n")[:n]
+    out[:, 1] = np.where(h < -180.0, h + 360.0, h)
+    np.degrees(np.arcsin(_clip(local[:, 2] / np.maximum(d, 1e-12), -1.0, 1.0)), out=out[:, 2])
+    return out
 
 
 def _clip_all(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -152,8 +137,13 @@ def _clip_segments(a: np.ndarray, b: np.ndarray, da: np.ndarray,
 
 _N_LINES = len(FIELD_LINES)
 _SIGMAS = np.array([SIGMA_DIST_PERCENT, SIGMA_H, SIGMA_V])
-_POL_FMT = "(pol %.2f %.2f %.2f)\n"
 _STATIC_PTS = np.concatenate([_LM_POS, _LINE_A, _LINE_B])
+_NAMES = [n for n, _ in LANDMARKS] + ["B"]
+#: format strings of one seen landmark/ball (by index), one seen part, n lines
+_POL = "(pol %.2f %.2f %.2f)"
+_OBJ_FMT = [f"({n} {_POL})" for n in _NAMES]
+_PART_FMT = [f"({p} {_POL})" for p in SEEN_PARTS]
+_LINES_FMT = [" ".join([f"(L {_POL} {_POL})"] * n) for n in range(_N_LINES + 1)]
 
 
 def see(world: World, obs: Observer, others: list[Observer], offset: np.ndarray,
@@ -162,49 +152,78 @@ def see(world: World, obs: Observer, others: list[Observer], offset: np.ndarray,
     return see_many(world, [(obs, offset, rng)], others)[0]
 
 
-def _see_geometry(world: World, viewers: list[tuple[Observer, np.ndarray]],
-                  groups: list[Observer]) -> list[tuple[np.ndarray, np.ndarray, np.ndarray,
-                                                        np.ndarray, int, int]]:
-    """Per viewer (observer, offset): distance, angles (deg), indices of the visible points
-    (landmarks, ball, parts, then the visible lines' ends), object count, visible line count.
+def _see_values(world: World, viewers: list[tuple[Observer, np.ndarray, np.random.Generator | None]],
+                groups: list[Observer]) -> tuple[list[float], list[tuple[int, list[int], int]]]:
+    """Every viewer's seen values (distance, horizontal, vertical angle; noisy and finite)
+    in message order, and per viewer (first row, visible objects, visible lines). Objects are
+    numbered landmarks, ball, then ``SEEN_PARTS`` of each of ``groups``.
 
-    The same operations as ``see`` on one viewer: the matrix products are done per viewer,
-    everything elementwise (and the row-wise reductions) on all viewers' rows at once."""
+    The arithmetic is that of one viewer at a time: the matrix products are done per viewer
+    (stacked), everything else elementwise or row-wise; each viewer's noise is drawn from its
+    own generator, row after row in the order objects, lines' first ends, lines' second ends."""
     xpos, xmat = world.data.xpos, world.data.xmat
-    pts = np.concatenate([_STATIC_PTS, xpos[[world.ball_body, *world.body_ids(
-        tuple(o.key for o in groups), SEEN_PARTS)]]])
-    nl = len(LANDMARKS)
-    las, lbs, das, dbs, objs = [], [], [], [], []
-    for obs, offset in viewers:
-        hb = world.body_id(obs.key, "head")
-        local = (pts - xpos[hb]) @ xmat[hb].reshape(3, 3) + offset
-        la, lb = local[nl : nl + _N_LINES], local[nl + _N_LINES : nl + 2 * _N_LINES]
-        las.append(la)
-        lbs.append(lb)
-        das.append(la @ _PLANES.T)
-        dbs.append(lb @ _PLANES.T)
-        objs.append(np.concatenate([local[:nl], local[nl + 2 * _N_LINES :]]))
-    ok, ca, cb = _clip_segments(np.concatenate(las), np.concatenate(lbs),
-                                np.concatenate(das), np.concatenate(dbs))
-    rows, counts, no = [], [], objs[0].shape[0]
-    for i, ob in enumerate(objs):
-        sl = slice(i * _N_LINES, (i + 1) * _N_LINES)
-        k = ok[sl].nonzero()[0] + i * _N_LINES
-        rows += [ob, ca[k], cb[k]]
-        counts.append(k.size)
-    d, h, v = _polar(np.concatenate(rows))
-    out = []
-    start = 0
-    for n in counts:
-        end = start + no + 2 * n
-        dd, hh, vv = d[start:end], h[start:end], v[start:end]
-        vis = np.ones(dd.shape, dtype=bool)
-        vis[:no] = ((dd[:no] > MIN_DISTANCE) & (np.abs(hh[:no]) <= VIEW_HALF_ANGLE)
-                    & (np.abs(vv[:no]) <= VIEW_HALF_ANGLE))
-        idx = vis.nonzero()[0]
-        out.append((dd[idx], hh[idx], vv[idx], idx, no, n))
-        start = end
-    return out
+    ball = world.ball_body
+    pts = np.concatenate([_STATIC_PTS, xpos[ball : ball + 1],
+                          xpos[world.body_index(tuple(o.key for o in groups), SEEN_PARTS)]])
+    nv, nl, m = len(viewers), len(LANDMARKS), pts.shape[0]
+    heads = world.body_index(tuple(o.key for o, _, _ in viewers), ("head",))
+    offsets = np.array([off for _, off, _ in viewers], dtype=float)
+    local = ((pts - xpos[heads][:, None, :]) @ xmat[heads].reshape(nv, 3, 3)
+             + offsets[:, None, :])
+    la, lb = local[:, nl : nl + _N_LINES], local[:, nl + _N_LINES : nl + 2 * _N_LINES]
+    ok, ca, cb = _clip_segments(la.reshape(-1, 3), lb.reshape(-1, 3),
+                                (la @ _PLANES.T).reshape(-1, 4), (lb @ _PLANES.T).reshape(-1, 4))
+    no = m - 2 * _N_LINES  # objects per viewer
+    kk = ok.nonzero()[0]  # visible lines, viewer after viewer
+    nk = kk.size
+    pol = _polar(np.concatenate([local[:, :nl].reshape(-1, 3),
+                                 local[:, nl + 2 * _N_LINES :].reshape(-1, 3), ca[kk], cb[kk]]))
+    # rows: every viewer's landmarks, then every viewer's ball and parts, then the lines' ends
+    nobj = nv * no
+    ob = pol[:nobj]
+    seen = ((ob[:, 0] > MIN_DISTANCE) & (np.abs(ob[:, 1]) <= VIEW_HALF_ANGLE)
+            & (np.abs(ob[:, 2]) <= VIEW_HALF_ANGLE)).nonzero()[0].tolist()
+    lines = np.bincount(kk // _N_LINES, minlength=nv).tolist()
+    order: list[int] = []  # rows in message order
+    noise: list[int] = []  # for each, its row in the viewers' noise draws
+    layout = []
+    per_viewer: list[list[int]] = [[] for _ in range(nv)]
+    for r in seen:
+        vi, i = divmod(r - nl * nv, no - nl) if r >= nl * nv else divmod(r, nl)
+        per_viewer[vi].append(i if r < nl * nv else nl + i)
+    first = l0 = 0
+    for vi in range(nv):
+        objs = per_viewer[vi]  # increasing: landmarks first, then ball and parts
+        n = lines[vi]
+        order += [vi * nl + i if i < nl else nl * nv + vi * (no - nl) + i - nl for i in objs]
+        c = len(objs)
+        noise += range(first, first + c)
+        for j in range(n):
+            order += (nobj + l0 + j, nobj + nk + l0 + j)
+            noise += (first + c + j, first + c + n + j)
+        layout.append((first, objs, n))
+        first += c + 2 * n
+        l0 += n
+    vals = pol[np.array(order, dtype=int)]
+    rngs = [rng for _, _, rng in viewers]
+    if first and any(g is not None for g in rngs):
+        counts = _counts(layout, first)
+        z = np.concatenate([g.standard_normal((cnt, 3)) if g is not None and cnt else
+                            np.zeros((cnt, 3)) for g, cnt in zip(rngs, counts, strict=True)])
+        z = z[np.array(noise, dtype=int)] * _SIGMAS
+        z[:, 0] *= vals[:, 0] / 100.0
+        if all(g is not None for g in rngs):
+            vals += z
+        else:
+            mask = np.repeat([g is not None for g in rngs], counts)[np.array(noise, dtype=int)]
+            np.add(vals, z, out=vals, where=mask[:, None])
+    return _finite(vals.reshape(-1)), layout
+
+
+def _counts(layout: list[tuple[int, list[int], int]], total: int) -> list[int]:
+    """Rows per viewer."""
+    starts = [ly[0] for ly in layout]
+    return [e - s for s, e in zip(starts, [*starts[1:], total], strict=True)]
 
 
 def see_many(world: World, viewers: list[tuple[Observer, np.ndarray, np.random.Generator | None]],
@@ -213,24 +232,35 @@ def see_many(world: World, viewers: list[tuple[Observer, np.ndarray, np.random.G
     if not viewers:
         return []
     groups = [o for o in others if o.team is not None]
-    geo = _see_geometry(world, [(o, off) for o, off, _ in viewers], groups)
-    nl = len(LANDMARKS)
+    flat, layout = _see_values(world, viewers, groups)
+    nb = len(_NAMES)
+    heads = [f"(P (team {o.team}) (id {o.unum}) " for o in groups]
     out = []
-    for (_, _, rng), (d, h, v, idx, no, n) in zip(viewers, geo, strict=True):
-        pol = dict(zip(idx.tolist(), _noisy(d, h, v, rng), strict=True))
-        items = [f"({_NAMES[i]} {pol[i]})" for i in range(nl + 1) if i in pol]
-        base = nl + 1
-        for gi, o in enumerate(groups):
-            s0 = base + gi * len(SEEN_PARTS)
-            parts = [f"({p} {pol[s0 + j]})" for j, p in enumerate(SEEN_PARTS) if s0 + j in pol]
-            if parts:
-                items.append(f"(P (team {o.team}) (id {o.unum}) {' '.join(parts)})")
-        items += [f"(L {pol[no + i]} {pol[no + n + i]})" for i in range(n)]
-        out.append("(See " + " ".join(items) + ")" if items else "(See)")
+    end = len(flat) // 3
+    for first, objs, n in reversed(layout):
+        items = []
+        group = -1
+        for i in objs:
+            if i < nb:
+                items.append(_OBJ_FMT[i])
+                continue
+            gi, j = divmod(i - nb, len(SEEN_PARTS))
+            if gi != group:
+                if group >= 0:
+                    items[-1] += ")"
+                items.append(heads[gi] + _PART_FMT[j])
+                group = gi
+            else:
+                items[-1] += " " + _PART_FMT[j]
+        if group >= 0:
+            items[-1] += ")"
+        if n:
+            items.append(_LINES_FMT[n])
+        out.append(("(See " + " ".join(items) + ")") % tuple(flat[3 * first : 3 * end])
+                   if items else "(See)")
+        end = first
+    out.reverse()
     return out
-
-
-_NAMES = [n for n, _ in LANDMARKS] + ["B"]
 
 
 def hear_text(team: str, game_time: float, direction: float | None, msg: str) -> str:
@@ -301,17 +331,30 @@ def _finite(a: np.ndarray) -> list[float]:
 def percept(world: World, obs: Observer, game: GameInfo, now: float, *, report_unum: bool,
             hears: list[str], vision: str | None) -> str:
     """The complete perception message of one robot in the server's perceptor order."""
-    key = obs.key
-    fmt, order, strings = _layout(obs.rtype)
-    gs = ""
-    if report_unum and obs.team is not None:
-        gs = f"(unum {obs.unum}) (team {obs.side}) "
-    gs = (f"(GS {gs}(sl {game.score_left}) (sr {game.score_right}) (t {f2(game.game_time)}) "
-          f"(pm {game.play_mode}))")
-    vals: list[object] = [now if math.isfinite(now) else 0.0, gs, "".join(hears)]
-    vals += _finite(world.sensor_values(key)[order])
-    frp = {name: _FRP_FMT[name] % tuple(c) for name, c in world.foot_force_values(key)}
-    see_text = vision or ""
-    for pos, kind, name in strings:
-        vals.insert(pos, frp.get(name, "") if kind == 1 else see_text)  # type: ignore[arg-type]
-    return fmt % tuple(vals)
+    return percepts(world, [(obs, report_unum, hears, vision)], game, now)[0]
+
+
+def percepts(world: World, robots: list[tuple[Observer, bool, list[str], str | None]],
+             game: GameInfo, now: float) -> list[str]:
+    """``percept`` for several robots (observer, report_unum, hears, vision) at once."""
+    if not robots:
+        return []
+    tail = (f"(sl {game.score_left}) (sr {game.score_right}) (t {f2(game.game_time)}) "
+            f"(pm {game.play_mode}))")
+    plain = "(GS " + tail
+    layouts = [_layout(o.rtype) for o, _, _, _ in robots]
+    sensors = world.sensor_lists(tuple(o.key for o, _, _, _ in robots),
+                                 tuple(ly[1] for ly in layouts))
+    t = now if math.isfinite(now) else 0.0
+    out = []
+    for (obs, report, hears, vision), (fmt, _, strings), vals in zip(robots, layouts, sensors,
+                                                                    strict=True):
+        gs = (f"(GS (unum {obs.unum}) (team {obs.side}) " + tail
+              if report and obs.team is not None else plain)
+        vals[0:0] = (t, gs, "".join(hears))
+        frp = {name: _FRP_FMT[name] % tuple(c) for name, c in world.foot_force_values(obs.key)}
+        see_text = vision or ""
+        for pos, kind, name in strings:
+            vals.insert(pos, frp.get(name, "") if kind == 1 else see_text)  # type: ignore[arg-type]
+        out.append(fmt % tuple(vals))
+    return out

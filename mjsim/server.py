@@ -36,9 +36,31 @@ from mjsim.world import CYCLE, World
 log = logging.getLogger("mjsim")
 
 #: Frames made only of flat commands ``(name [arg])`` (the usual per-cycle agent message)
-#: take a fast path: no nesting and every parenthesis pair matched by _FLAT_CMD.
-_NESTED = re.compile(r"\([^()]*\(")
+#: take a fast path: every parenthesis pair matched by _FLAT_CMD (so there is no nesting).
 _FLAT_CMD = re.compile(r"\(([^()\s]+)(?:[ \t]+([^()\s]+))?[ \t]*\)")
+
+
+def _flat(text: str) -> list[tuple[str, str]] | None:
+    """The (name, argument or "") pairs of a frame of flat commands, or None for anything
+    else (nested or malformed expressions). The same pairs as ``_FLAT_CMD.findall``."""
+    n = text.count("(")
+    if n != text.count(")"):
+        return None
+    if text.isprintable() and text[:1] == "(" and text[-1:] == ")":
+        # the canonical form "(a 1)(b 2)(syn)": split it (a printable text has no
+        # whitespace but plain spaces; a single one between name and argument)
+        pieces = text[1:-1].split(")(")
+        if len(pieces) == n:
+            cmds = []
+            for piece in pieces:
+                name, sep, arg = piece.partition(" ")
+                if not name or " " in arg or (sep and not arg):
+                    break
+                cmds.append((name, arg))
+            else:
+                return cmds
+    cmds = _FLAT_CMD.findall(text)
+    return cmds if len(cmds) == n else None
 BEAM_NOISE_XY = 0.05
 BEAM_NOISE_ANGLE = 10.0
 MAX_OUTBUF = 4 * 1024 * 1024
@@ -101,9 +123,22 @@ class _Client:
         ``skip_if_busy`` is False (sync mode: every perception must arrive)."""
         if self.closed:
             return False
-        if self.outbuf and skip_if_busy:
-            return False
-        self.outbuf += frame(payload)
+        if self.outbuf:
+            if skip_if_busy:
+                return False
+            self.outbuf += frame(payload)
+            return True
+        # nothing queued: send at once, keep what the socket does not take
+        data = frame(payload)
+        try:
+            n = self.sock.send(data)
+        except (BlockingIOError, InterruptedError):
+            n = 0
+        except OSError:
+            self.closed = True
+            return True
+        if n < len(data):
+            self.outbuf += data[n:]
         return True
 
     def flush(self) -> None:
@@ -173,6 +208,8 @@ class Server:
         self._prev_header: dict[str, object] = {}
         self._encoders: dict[int, mon.SceneEncoder] = {}
         self._touch_ball = False
+        self._pending = False  # some agent has a pending scene, init or beam
+        self._signs_cache: dict[tuple[tuple[int, ...], tuple[float, ...]], np.ndarray] = {}
         self._killed = False
         self._frames = None
         if render_dir:
@@ -260,9 +297,9 @@ class Server:
             return
         for f in frames:
             text = f.decode("latin-1")
-            if isinstance(c, _Agent) and c.key is not None and not _NESTED.search(text):
-                cmds = _FLAT_CMD.findall(text)
-                if len(cmds) == text.count("(") == text.count(")"):
+            if isinstance(c, _Agent) and c.key is not None:
+                cmds = _flat(text)
+                if cmds is not None:
                     self._flat_commands(c, cmds)
                     continue
             try:
@@ -367,6 +404,7 @@ class Server:
                 log.warning("agent %d: bad robot type %r, using 0", a.index, rtype)
                 rtype = 0
             a.pending_scene = rtype
+            self._pending = True
         elif a.key is None:
             return  # only the scene effector exists before the robot
         elif head == "init":
@@ -375,10 +413,12 @@ class Server:
             unum = int(atof(un[1])) if un and len(un) > 1 and finite(atof(un[1])) else 0
             team = tn[1] if tn and len(tn) > 1 and isinstance(tn[1], str) else ""
             a.pending_init = (unum, team)
+            self._pending = True
         elif head == "beam":
             if len(e) >= 4:
                 x, y, r = atof(e[1]), atof(e[2]), atof(e[3])
                 a.pending_beam = (x, y, r)
+                self._pending = True
         elif head == "say":
             if len(e) > 1 and isinstance(e[1], str):
                 self._say(a, e[1])
@@ -492,6 +532,9 @@ class Server:
 
     # ------------------------------------------------------------------ physics-step actions
     def _apply_pending(self) -> None:
+        if not self._pending:
+            return
+        self._pending = False
         w = self.world
         for a in self._agents:
             if a.pending_scene is not None and a.key is None:
@@ -622,9 +665,16 @@ class Server:
                 signs.append(-1.0 if a.side == "left" else 1.0)
         if not keys:
             return False
-        ids, counts, starts = w.parts_of(tuple(keys))
+        tkeys = tuple(keys)
+        ids, counts, starts = w.parts_of(tkeys)
+        ck = (tkeys, tuple(signs))
+        rep = self._signs_cache.get(ck)
+        if rep is None:
+            if len(self._signs_cache) > 64:
+                self._signs_cache.clear()
+            rep = self._signs_cache[ck] = np.repeat(signs, counts)
         pts = w.data.xpos[ids]
-        into = np.repeat(signs, counts) * pts[:, 0] < BOX_MARGIN
+        into = rep * pts[:, 0] < BOX_MARGIN
         if kicking is None:
             return bool(into.any())
         into_opp = np.logical_or.reduceat(into, starts)
@@ -650,27 +700,28 @@ class Server:
     def _build_percepts(self) -> None:
         ref = self.referee
         game = pc.GameInfo(ref.score_left, ref.score_right, ref.game_time, ref.play_mode)
-        obs_all = self._observers()
-        now = self.world.time
+        active = [a for a in self._agents if a.key is not None]
+        obs_all = [self._observer(a) for a in active]
         # every vision of this cycle at once (each agent's rng is its own, so the order of
         # the draws per rng is unchanged)
-        seeing = [a for a in self._agents
-                  if a.key is not None and a.percepts_sent % pc.VISION_INTERVAL == 0]
+        seeing = [(a, o) for a, o in zip(active, obs_all, strict=True)
+                  if a.percepts_sent % pc.VISION_INTERVAL == 0]
         visions = dict(zip(
-            [id(a) for a in seeing],
-            pc.see_many(self.world, [(self._observer(a), a.offset, a.rng if self.noise else None)
-                                     for a in seeing], obs_all), strict=True))
+            [id(a) for a, _ in seeing],
+            pc.see_many(self.world, [(o, a.offset, a.rng if self.noise else None)
+                                     for a, o in seeing], obs_all), strict=True))
+        texts = pc.percepts(self.world, [(o, a.report_unum, a.hears, visions.get(id(a)))
+                                         for a, o in zip(active, obs_all, strict=True)],
+                            game, self.world.time)
         for a in self._agents:
-            if a.key is None:
-                a.percept = None
-                continue
-            me = self._observer(a)
-            a.percept = pc.percept(self.world, me, game, now, report_unum=a.report_unum,
-                                   hears=a.hears, vision=visions.get(id(a)))
+            a.percept = None
+        for a, text in zip(active, texts, strict=True):
+            a.percept = text
             a.report_unum = False
             a.hears = []
-            for ch in a.credits:
-                a.credits[ch] = min(2, a.credits[ch] + 1)
+            cr = a.credits
+            cr["team"] = min(2, cr["team"] + 1)
+            cr["opp"] = min(2, cr["opp"] + 1)
 
     def _send_percepts(self) -> None:
         for a in self._agents:

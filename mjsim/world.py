@@ -67,6 +67,7 @@ ALL_BITS = (1 << (MAX_ROBOTS + 1)) - 1
 _EFC3 = np.arange(3)
 _GRAVITY_UP = np.array([0.0, 0.0, GRAVITY])
 _sum = np.add.reduce
+_DEG = 180.0 / math.pi  # np.degrees(x) is x * _DEG
 _SIDES = np.array([[-1.0], [1.0]])  # sign of a contact force on (geom1, geom2)
 #: the ufunc behind np.clip for float arrays with both bounds (without its Python wrappers)
 _clip = getattr(getattr(np, "_core", None), "umath", np).clip
@@ -227,6 +228,9 @@ class World:
         self.ball_geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "ball")
         self._bound: set[int] = set()
         self._ids_cache: dict[tuple[tuple[int, ...], tuple[str, ...]], list[int]] = {}
+        self._index_cache: dict[tuple[tuple[int, ...], tuple[str, ...]], np.ndarray] = {}
+        self._sensor_cache: dict[tuple[tuple[int, ...], tuple[int, ...]],
+                                 tuple[np.ndarray, np.ndarray, list[int]]] = {}
         self._parts_cache: dict[tuple[int, ...], tuple[np.ndarray, list[int], np.ndarray]] = {}
         self._robot_geom = np.zeros(m.ngeom, dtype=bool)
         self._frp_owner: dict[int, tuple[int, str, int]] = {}
@@ -361,7 +365,10 @@ class World:
         if n == 0:
             return False
         bg, rg = self.ball_geom, self._robot_geom_set
-        for g1, g2 in d.contact.geom[:n].tolist():
+        geoms = d.contact.geom[:n]
+        if bg not in geoms.reshape(-1).tolist():
+            return False
+        for g1, g2 in geoms.tolist():
             if (g1 == bg and g2 in rg) or (g2 == bg and g1 in rg):
                 return True
         return False
@@ -464,9 +471,10 @@ class World:
                  vel: tuple[float, float, float] | None = None) -> None:
         """Teleport the ball and/or set its velocity (spin zeroed with a velocity)."""
         d = self.data
-        if pos is not None and all(np.isfinite(pos)):
+        isfinite = math.isfinite
+        if pos is not None and all(isfinite(v) for v in pos):
             d.qpos[self._ball_q : self._ball_q + 3] = pos
-        if vel is not None and all(np.isfinite(vel)):
+        if vel is not None and all(isfinite(v) for v in vel):
             d.qvel[self._ball_d : self._ball_d + 3] = vel
             d.qvel[self._ball_d + 3 : self._ball_d + 6] = 0.0
         mujoco.mj_kinematics(self.model, d)
@@ -596,6 +604,14 @@ class World:
             self._ids_cache[ck] = ids
         return ids
 
+    def body_index(self, keys: tuple[int, ...], parts: tuple[str, ...]) -> np.ndarray:
+        """``body_ids`` as an index array, cached (do not modify)."""
+        ck = (keys, parts)
+        ids = self._index_cache.get(ck)
+        if ids is None:
+            ids = self._index_cache[ck] = np.array(self.body_ids(keys, parts), dtype=int)
+        return ids
+
     def parts_of(self, keys: tuple[int, ...]) -> tuple[np.ndarray, list[int], np.ndarray]:
         """All parts of the robots ``keys``: body ids (robot after robot, rsg order), parts
         per robot and each robot's first index, cached (do not modify)."""
@@ -621,6 +637,36 @@ class World:
         out[3:6] = r.acc
         np.degrees(d.qpos[r.qadr], out=out[6:])
         return out
+
+    def sensor_lists(self, keys: tuple[int, ...],
+                     orders: tuple[np.ndarray, ...]) -> list[list[float]]:
+        """``sensor_values(k)[order]`` of every robot ``k`` in ``keys`` (with its ``order``,
+        an index array that must stay alive and unchanged) as lists, non-finite values as 0;
+        one gather for all. Degrees are ``x * (180 / pi)``, exactly what ``np.degrees`` does."""
+        ck = (keys, tuple(id(o) for o in orders))
+        hit = self._sensor_cache.get(ck)
+        if hit is None:
+            nv, nq = self.model.nv, self.model.nq
+            row = {k: i for i, k in enumerate(self._robots)}
+            idx, scale, ends = [], [], [0]
+            for key, order in zip(keys, orders, strict=True):
+                r = self._robots[key]
+                n = len(r.qadr)
+                src = np.concatenate([np.arange(r.root_d + 3, r.root_d + 6),  # gyro in qvel
+                                      nv + nq + 3 * row[key] + np.arange(3),  # acc
+                                      nv + r.qadr])  # hinge angles in qpos
+                sc = np.concatenate([np.full(3, _DEG), np.ones(3), np.full(n, _DEG)])
+                idx.append(src[order])
+                scale.append(sc[order])
+                ends.append(ends[-1] + len(order))
+            hit = self._sensor_cache[ck] = (np.concatenate(idx), np.concatenate(scale), ends)
+        idx, scale, ends = hit
+        d = self.data
+        vals = np.concatenate([d.qvel, d.qpos, self._acc.reshape(-1)])[idx] * scale
+        if not math.isfinite(_sum(vals)):  # a finite sum means every value is finite
+            vals = np.nan_to_num(vals, nan=0.0, posinf=0.0, neginf=0.0)
+        flat = vals.tolist()
+        return [flat[ends[i] : ends[i + 1]] for i in range(len(keys))]
 
     def torso_pose(self, key: int) -> Pose:
         """World pose of the torso."""
