@@ -53,14 +53,14 @@ def think_time(cycles: int) -> list[float]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--distance", type=float, default=20.0, help="m of forward walking per speed")
-    ap.add_argument("--speeds", default="0.4,0.5,0.55,0.6", help="commanded forward speeds (m/s)")
+    ap.add_argument("--speeds", default="0.5,0.55,0.6,0.65", help="commanded forward speeds (m/s)")
     ap.add_argument("--turn-rates", default="60,90,120", help="commanded turn rates (deg/s)")
     a = ap.parse_args()
     print(f"forward speed over at least {a.distance:g} m (embedded simulator, robot type 0, coupled hips):")
     best = 0.0
     for v in (float(s) for s in a.speeds.split(",")):
         secs = 1.2 * a.distance / v  # the robot covers a little less than commanded: walk long enough
-        over = {"omni.vx_max": max(v, 0.6)}
+        over = {"omni.vx_max": max(v, 0.65)}
         status, dx, dyaw, fell = _walk(WalkSpec(vx=v, seconds=secs), over, secs + 30)
         speed = dx / secs if not fell else 0.0
         enough = dx >= a.distance
