@@ -103,41 +103,46 @@ _max = np.maximum.reduce
 _min = np.minimum.reduce
 #: the ufunc behind np.clip for float arrays with both bounds (without its Python wrappers)
 _clip = getattr(getattr(np, "_core", None), "umath", np).clip
+#: np.einsum without optimisation is this function (without its Python wrapper)
+_einsum = getattr(getattr(np, "_core", None), "multiarray", np).__dict__.get("c_einsum", np.einsum)
 
 
 def _polar(local: np.ndarray) -> np.ndarray:
     """Distance, horizontal and vertical angle (deg) of head-frame points (n x 3), n x 3."""
     out = np.empty(local.shape)
-    d = out[:, 0]
-    np.sqrt(np.einsum("ij,ij->i", local, local), out=d)
-    h = np.degrees(np.arctan2(local[:, 1], local[:, 0])) - 90.0
-    out[:, 1] = np.where(h < -180.0, h + 360.0, h)
+    d, h = out[:, 0], out[:, 1]
+    np.sqrt(_einsum("ij,ij->i", local, local), out=d)
+    np.degrees(np.arctan2(local[:, 1], local[:, 0]), out=h)
+    h -= 90.0
+    np.add(h, 360.0, out=h, where=h < -180.0)
     np.degrees(np.arcsin(_clip(local[:, 2] / np.maximum(d, 1e-12), -1.0, 1.0)), out=out[:, 2])
     return out
 
 
 def _clip_all(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Clip segments a-b (head frame, n x 3) to the view pyramid: (visible, a', b')."""
-    return _clip_segments(a, b, a @ _PLANES.T, b @ _PLANES.T)
+    visible, ends = _clip_segments(a, b, a @ _PLANES.T, b @ _PLANES.T)
+    return visible, ends[:, 0], ends[:, 1]
 
 
 def _clip_segments(a: np.ndarray, b: np.ndarray, da: np.ndarray,
-                   db: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``_clip_all`` given the plane distances ``da``, ``db`` (n x 4) of the ends."""
+                   db: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``_clip_all`` given the plane distances ``da``, ``db`` (n x 4) of the ends, with the
+    clipped ends as one n x 2 x 3 array (a', b')."""
     na, nb = da < 0, db < 0
     visible = ~_any(na & nb, axis=1)
     cross = na != nb  # da - db cannot be 0 there
     t = np.where(cross, da / np.where(cross, da - db, 1.0), 0.0)
-    t0 = _max(np.where(na, t, 0.0), axis=1)
-    t1 = _min(np.where(nb, t, 1.0), axis=1)
-    visible &= t1 - t0 > 1e-9
-    ab = b - a
-    return visible, a + t0[:, None] * ab, a + t1[:, None] * ab
+    ts = np.empty((a.shape[0], 2, 1))
+    _max(np.where(na, t, 0.0), axis=1, out=ts[:, 0, 0])
+    _min(np.where(nb, t, 1.0), axis=1, out=ts[:, 1, 0])
+    visible &= ts[:, 1, 0] - ts[:, 0, 0] > 1e-9
+    return visible, a[:, None, :] + ts * (b - a)[:, None, :]
 
 
 _N_LINES = len(FIELD_LINES)
 _SIGMAS = np.array([SIGMA_DIST_PERCENT, SIGMA_H, SIGMA_V])
-_STATIC_PTS = np.concatenate([_LM_POS, _LINE_A, _LINE_B])
+_LINE_ENDS = np.concatenate([_LINE_A, _LINE_B])
 _NAMES = [n for n, _ in LANDMARKS] + ["B"]
 #: format strings of one seen landmark/ball (by index), one seen part, n lines
 _POL = "(pol %.2f %.2f %.2f)"
@@ -163,53 +168,57 @@ def _see_values(world: World, viewers: list[tuple[Observer, np.ndarray, np.rando
     own generator, row after row in the order objects, lines' first ends, lines' second ends."""
     xpos, xmat = world.data.xpos, world.data.xmat
     ball = world.ball_body
-    pts = np.concatenate([_STATIC_PTS, xpos[ball : ball + 1],
-                          xpos[world.body_index(tuple(o.key for o in groups), SEEN_PARTS)]])
-    nv, nl, m = len(viewers), len(LANDMARKS), pts.shape[0]
+    # points: landmarks, ball, the groups' parts (the objects), then the lines' first and
+    # second ends (each point's head-frame coordinates do not depend on its row)
+    pts = np.concatenate([_LM_POS, xpos[ball : ball + 1],
+                          xpos[world.body_index(tuple(o.key for o in groups), SEEN_PARTS)],
+                          _LINE_ENDS])
+    nv, m = len(viewers), pts.shape[0]
+    no = m - 2 * _N_LINES  # objects per viewer
     heads = world.body_index(tuple(o.key for o, _, _ in viewers), ("head",))
     offsets = np.array([off for _, off, _ in viewers], dtype=float)
     local = ((pts - xpos[heads][:, None, :]) @ xmat[heads].reshape(nv, 3, 3)
              + offsets[:, None, :])
-    la, lb = local[:, nl : nl + _N_LINES], local[:, nl + _N_LINES : nl + 2 * _N_LINES]
-    ok, ca, cb = _clip_segments(la.reshape(-1, 3), lb.reshape(-1, 3),
-                                (la @ _PLANES.T).reshape(-1, 4), (lb @ _PLANES.T).reshape(-1, 4))
-    no = m - 2 * _N_LINES  # objects per viewer
-    kk = ok.nonzero()[0]  # visible lines, viewer after viewer
-    nk = kk.size
-    pol = _polar(np.concatenate([local[:, :nl].reshape(-1, 3),
-                                 local[:, nl + 2 * _N_LINES :].reshape(-1, 3), ca[kk], cb[kk]]))
-    # rows: every viewer's landmarks, then every viewer's ball and parts, then the lines' ends
+    ends = local[:, no:]
+    dist = ends @ _PLANES.T
+    ok, clipped = _clip_segments(ends[:, :_N_LINES].reshape(-1, 3),
+                                 ends[:, _N_LINES:].reshape(-1, 3),
+                                 dist[:, :_N_LINES].reshape(-1, 4), dist[:, _N_LINES:].reshape(-1, 4))
+    kk = ok.nonzero()[0].tolist()  # visible lines, viewer after viewer
+    # rows: every viewer's objects, then the visible lines' clipped ends (first, second, ...)
     nobj = nv * no
-    ob = pol[:nobj]
-    seen = ((ob[:, 0] > MIN_DISTANCE) & (np.abs(ob[:, 1]) <= VIEW_HALF_ANGLE)
-            & (np.abs(ob[:, 2]) <= VIEW_HALF_ANGLE)).nonzero()[0].tolist()
-    lines = np.bincount(kk // _N_LINES, minlength=nv).tolist()
+    pol = _polar(np.concatenate([local[:, :no].reshape(-1, 3), clipped[kk].reshape(-1, 3)]))
+    lines = [0] * nv
+    for k in kk:
+        lines[k // _N_LINES] += 1
+    per_viewer: list[list[int]] = [[] for _ in range(nv)]
+    half = VIEW_HALF_ANGLE
+    for r, (dd, hh, vv) in enumerate(pol[:nobj].tolist()):
+        if dd > MIN_DISTANCE and -half <= hh <= half and -half <= vv <= half:  # |angle| <= half
+            per_viewer[r // no].append(r)
     order: list[int] = []  # rows in message order
     noise: list[int] = []  # for each, its row in the viewers' noise draws
     layout = []
-    per_viewer: list[list[int]] = [[] for _ in range(nv)]
-    for r in seen:
-        vi, i = divmod(r - nl * nv, no - nl) if r >= nl * nv else divmod(r, nl)
-        per_viewer[vi].append(i if r < nl * nv else nl + i)
-    first = l0 = 0
+    first, line_row = 0, nobj
     for vi in range(nv):
-        objs = per_viewer[vi]  # increasing: landmarks first, then ball and parts
+        rows = per_viewer[vi]
         n = lines[vi]
-        order += [vi * nl + i if i < nl else nl * nv + vi * (no - nl) + i - nl for i in objs]
-        c = len(objs)
+        c = len(rows)
+        order += rows
+        order += range(line_row, line_row + 2 * n)
         noise += range(first, first + c)
-        for j in range(n):
-            order += (nobj + l0 + j, nobj + nk + l0 + j)
-            noise += (first + c + j, first + c + n + j)
-        layout.append((first, objs, n))
+        for j in range(first + c, first + c + n):
+            noise += (j, j + n)
+        layout.append((first, [r - vi * no for r in rows], n))
         first += c + 2 * n
-        l0 += n
+        line_row += 2 * n
     vals = pol[np.array(order, dtype=int)]
     rngs = [rng for _, _, rng in viewers]
     if first and any(g is not None for g in rngs):
         counts = _counts(layout, first)
-        z = np.concatenate([g.standard_normal((cnt, 3)) if g is not None and cnt else
-                            np.zeros((cnt, 3)) for g, cnt in zip(rngs, counts, strict=True)])
+        draws = [g.standard_normal((cnt, 3)) if g is not None and cnt else np.zeros((cnt, 3))
+                 for g, cnt in zip(rngs, counts, strict=True)]
+        z = draws[0] if nv == 1 else np.concatenate(draws)
         z = z[np.array(noise, dtype=int)] * _SIGMAS
         z[:, 0] *= vals[:, 0] / 100.0
         if all(g is not None for g in rngs):

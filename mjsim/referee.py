@@ -30,6 +30,9 @@ class Event:
     pos: tuple[float, float, float] = (0.0, 0.0, 0.042)
 
 
+_RESET_BALL = Event("reset_ball")
+
+
 class Referee:
     """Game state: play mode, clock, half, score; goal detection and kick-offs."""
 
@@ -77,7 +80,7 @@ class Referee:
             self.game_time += dt
         self._mode_time += dt
         if mode == "BeforeKickOff" and agents_connected:
-            events.append(Event("reset_ball"))
+            events.append(_RESET_BALL)
         elif mode in ("KickOff_Left", "KickOff_Right"):
             if ball_touched:
                 self.set_mode("PlayOn")
@@ -85,7 +88,7 @@ class Referee:
                 self.set_mode("PlayOn")
         elif mode in ("Goal_Left", "Goal_Right"):
             if self._mode_time >= GOAL_PAUSE:
-                events.append(Event("reset_ball"))
+                events.append(_RESET_BALL)
                 self.set_mode("KickOff_Right" if mode == "Goal_Left" else "KickOff_Left")
         if not events and self.play_mode in ("PlayOn", "KickOff_Left", "KickOff_Right") and np.all(
             np.isfinite(ball)

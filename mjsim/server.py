@@ -19,8 +19,10 @@ from __future__ import annotations
 import logging
 import math
 import re
+import select
 import selectors
 import socket
+import struct
 import threading
 import time
 from dataclasses import dataclass
@@ -30,7 +32,7 @@ import numpy as np
 from mjsim import monitor as mon
 from mjsim import perceptors as pc
 from mjsim.referee import BEAM_MODES, Referee
-from mjsim.sexp import FrameError, Sexp, atof, find, finite, frame, parse, unframe
+from mjsim.sexp import MAX_FRAME, FrameError, Sexp, atof, find, finite, frame, parse, unframe
 from mjsim.world import CYCLE, World
 
 log = logging.getLogger("mjsim")
@@ -75,6 +77,8 @@ MAX_ROBOT_TYPE_COUNT = 7
 MAX_SUM_TWO_TYPES = 9
 MIN_ROBOT_TYPES = 3
 BOX_MARGIN = 0.05  # parts' half size: body centres stand in for the bounding box
+_KICKING = {"KickOff_Left": "left", "KickOff_Right": "right"}
+_any = np.logical_or.reduce
 
 
 @dataclass(frozen=True)
@@ -106,6 +110,52 @@ class Snapshot:
     score: tuple[int, int]
     ball_pos: tuple[float, float, float]
     robots: tuple[RobotTruth, ...]
+
+
+class _Poller:
+    """Which sockets are readable: epoll directly where there is one (less work per call than
+    ``selectors``), else the platform's default selector."""
+
+    def __init__(self) -> None:
+        self._ep = select.epoll() if hasattr(select, "epoll") else None
+        self._sel = None if self._ep is not None else selectors.DefaultSelector()
+        self._data: dict[int, object] = {}
+
+    def register(self, sock: socket.socket, data: object) -> None:
+        if self._ep is not None:
+            fd = sock.fileno()
+            self._ep.register(fd, select.EPOLLIN)
+            self._data[fd] = data
+        else:
+            assert self._sel is not None
+            self._sel.register(sock, selectors.EVENT_READ, data)
+
+    def unregister(self, sock: socket.socket) -> None:
+        """Forget ``sock`` (before closing it); KeyError/ValueError when it is not known."""
+        if self._ep is not None:
+            fd = sock.fileno()
+            del self._data[fd]
+            try:
+                self._ep.unregister(fd)
+            except OSError as e:
+                raise ValueError(str(e)) from e
+        else:
+            assert self._sel is not None
+            self._sel.unregister(sock)
+
+    def ready(self, timeout: float) -> list[object]:
+        """The data of every readable socket (waits at most ``timeout`` seconds)."""
+        if self._ep is not None:
+            data = self._data
+            return [data[fd] for fd, _ in self._ep.poll(max(timeout, 0.0)) if fd in data]
+        assert self._sel is not None
+        return [key.data for key, _ in self._sel.select(timeout)]
+
+    def close(self) -> None:
+        if self._ep is not None:
+            self._ep.close()
+        elif self._sel is not None:
+            self._sel.close()
 
 
 class _Client:
@@ -196,7 +246,7 @@ class Server:
         self.referee = Referee()
         self.lock = threading.RLock()
         self._stop = threading.Event()
-        self._sel = selectors.DefaultSelector()
+        self._sel = _Poller()
         self._agents: list[_Agent] = []
         self._monitors: list[_Client] = []
         self._conn_index = 0
@@ -224,8 +274,8 @@ class Server:
             raise
         self.agent_port = self.agent_sock.getsockname()[1]
         self.monitor_port = self.monitor_sock.getsockname()[1]
-        self._sel.register(self.agent_sock, selectors.EVENT_READ, "agent_listen")
-        self._sel.register(self.monitor_sock, selectors.EVENT_READ, "monitor_listen")
+        self._sel.register(self.agent_sock, "agent_listen")
+        self._sel.register(self.monitor_sock, "monitor_listen")
 
     # ------------------------------------------------------------------ sockets
     @staticmethod
@@ -263,12 +313,11 @@ class Server:
                 self._encoders[c.index] = mon.SceneEncoder()
                 self._send_monitor_initial(c)
                 log.info("monitor %d connected from %s", c.index, addr)
-            self._sel.register(sock, selectors.EVENT_READ, c)
+            self._sel.register(sock, c)
 
     def _poll(self, timeout: float) -> None:
         """Accept and read whatever is ready (waits at most ``timeout``)."""
-        for key, _ in self._sel.select(timeout):
-            data = key.data
+        for data in self._sel.ready(timeout):
             if data == "agent_listen":
                 self._accept(self.agent_sock, "agent")
             elif data == "monitor_listen":
@@ -288,13 +337,17 @@ class Server:
         if not chunk:
             c.closed = True
             return
-        c.inbuf += chunk
-        try:
-            frames = unframe(c.inbuf)
-        except FrameError as e:
-            log.warning("connection %d: %s; dropping it", c.index, e)
-            c.closed = True
-            return
+        n = len(chunk)
+        if not c.inbuf and n >= 4 and struct.unpack_from(">I", chunk)[0] == n - 4 <= MAX_FRAME:
+            frames = [chunk[4:]]  # exactly one complete frame (the usual case)
+        else:
+            c.inbuf += chunk
+            try:
+                frames = unframe(c.inbuf)
+            except FrameError as e:
+                log.warning("connection %d: %s; dropping it", c.index, e)
+                c.closed = True
+                return
         for f in frames:
             text = f.decode("latin-1")
             if isinstance(c, _Agent) and c.key is not None:
@@ -634,7 +687,7 @@ class Server:
         if mode not in ("BeforeKickOff", "KickOff_Left", "KickOff_Right"):
             return
         w = self.world
-        kicking = {"KickOff_Left": "left", "KickOff_Right": "right"}.get(mode)
+        kicking = _KICKING.get(mode)
         if not self._any_offender(kicking):
             return
         for a in self._agents:
@@ -676,7 +729,7 @@ class Server:
         pts = w.data.xpos[ids]
         into = rep * pts[:, 0] < BOX_MARGIN
         if kicking is None:
-            return bool(into.any())
+            return bool(_any(into))
         into_opp = np.logical_or.reduceat(into, starts)
         r = np.hypot(pts[:, 0], pts[:, 1])
         inside = np.logical_and.reduceat(r < CIRCLE_RADIUS - BOX_MARGIN, starts)
@@ -874,6 +927,7 @@ class Server:
             except (KeyError, ValueError):
                 pass
             s.close()
+        self._sel.close()
         self._agents.clear()
         self._monitors.clear()
 

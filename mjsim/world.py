@@ -249,6 +249,8 @@ class World:
         self._frp_slot_of = {g: i for i, g in enumerate(self._frp_order)}
         self._frp_info = [self._frp_owner[g] for g in self._frp_order]
         self._frp_bids = np.array([i[2] for i in self._frp_info], dtype=int)
+        # per slot: views of its body's rotation (transposed) and position in the data
+        self._frp_frames = [(d.xmat[i[2]].reshape(3, 3).T, d.xpos[i[2]]) for i in self._frp_info]
         if self._ball_saved is not None:
             d.qpos[self._ball_q : self._ball_q + 7] = self._ball_saved[0]
             d.qvel[self._ball_d : self._ball_d + 6] = self._ball_saved[1]
@@ -365,13 +367,15 @@ class World:
         if n == 0:
             return False
         bg, rg = self.ball_geom, self._robot_geom_set
-        geoms = d.contact.geom[:n]
-        if bg not in geoms.reshape(-1).tolist():
-            return False
-        for g1, g2 in geoms.tolist():
-            if (g1 == bg and g2 in rg) or (g2 == bg and g1 in rg):
+        flat = d.contact.geom[:n].reshape(-1).tolist()  # geom1, geom2 of each contact
+        i = -1
+        while True:
+            try:
+                i = flat.index(bg, i + 1)
+            except ValueError:
+                return False
+            if flat[i ^ 1] in rg:  # the other geom of that contact
                 return True
-        return False
 
     def is_robot_geom(self, geoms: np.ndarray) -> np.ndarray:
         """Which of the geom ids belong to a robot."""
@@ -408,7 +412,7 @@ class World:
             return
         index, low, high, vmax_l = r.index, r.low_list, r.high_list, r.vmax_list
         q = self.data.qpos[r.qadr].tolist()
-        targets = r.targets
+        targets = r.targets.tolist()
         for effector, value in commands:
             i = index.get(effector)
             if i is None:
@@ -417,6 +421,7 @@ class World:
                 continue
             vmax = vmax_l[i]
             targets[i] = vmax if value > vmax else -vmax if value < -vmax else value
+        r.targets[:] = targets
 
     def place(self, key: int, pos: tuple[float, float, float], yaw: float | None) -> None:
         """Teleport a torso to ``pos`` (world, m); upright with heading ``yaw`` (rad, the
@@ -717,39 +722,52 @@ class World:
         con = self.data.contact
         geoms = con.geom[:n].tolist()
         adrs = con.efc_address[:n].tolist()
-        rows = []
+        sel = []
         for c in range(n):
             g1, g2 = geoms[c]
-            if (g1 in slot_of or g2 in slot_of) and adrs[c] >= 0:
-                rows.append(c)
+            s1, s2 = slot_of.get(g1), slot_of.get(g2)
+            if (s1 is not None or s2 is not None) and adrs[c] >= 0:
+                sel.append((c, s1, s2))
         sums: dict[int, list[float]] = {}
-        if not rows:
+        if not sel:
             return sums
-        lo = min(adrs[c] for c in rows)
-        ef = self.data.efc_force[lo : max(adrs[c] for c in rows) + 3].tolist()
+        lo = min(adrs[c] for c, _, _ in sel)
+        ef = self.data.efc_force[lo : max(adrs[c] for c, _, _ in sel) + 3].tolist()
         frames, pos = con.frame[:n].tolist(), con.pos[:n].tolist()
         sqrt = math.sqrt
-        for c in rows:
+        for c, s1, s2 in sel:
             a = adrs[c] - lo
             fn, t1, t2 = ef[a], ef[a + 1], ef[a + 2]
-            fr, p = frames[c], pos[c]
-            fw = (fr[0] * fn + fr[3] * t1 + fr[6] * t2, fr[1] * fn + fr[4] * t1 + fr[7] * t2,
-                  fr[2] * fn + fr[5] * t1 + fr[8] * t2)  # force of geom1 on geom2, world
-            mag = sqrt(fw[0] * fw[0] + fw[1] * fw[1] + fw[2] * fw[2])
-            g1, g2 = geoms[c]
-            for g, sign in ((g1, -1.0), (g2, 1.0)):
-                sl = slot_of.get(g)
-                if sl is not None:
-                    acc = sums.get(sl)
-                    if acc is None:
-                        acc = sums[sl] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-                    acc[0] += sign * fw[0]
-                    acc[1] += sign * fw[1]
-                    acc[2] += sign * fw[2]
-                    acc[3] += mag * p[0]
-                    acc[4] += mag * p[1]
-                    acc[5] += mag * p[2]
-                    acc[6] += mag
+            f0, f1, f2, f3, f4, f5, f6, f7, f8 = frames[c]
+            # force of geom1 on geom2 (world)
+            x = f0 * fn + f3 * t1 + f6 * t2
+            y = f1 * fn + f4 * t1 + f7 * t2
+            z = f2 * fn + f5 * t1 + f8 * t2
+            mag = sqrt(x * x + y * y + z * z)
+            px, py, pz = pos[c]
+            mx, my, mz = mag * px, mag * py, mag * pz
+            if s1 is not None:  # the force on geom1 is minus that (a - x == a + (-x))
+                acc = sums.get(s1)
+                if acc is None:
+                    acc = sums[s1] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+                acc[0] -= x
+                acc[1] -= y
+                acc[2] -= z
+                acc[3] += mx
+                acc[4] += my
+                acc[5] += mz
+                acc[6] += mag
+            if s2 is not None:
+                acc = sums.get(s2)
+                if acc is None:
+                    acc = sums[s2] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+                acc[0] += x
+                acc[1] += y
+                acc[2] += z
+                acc[3] += mx
+                acc[4] += my
+                acc[5] += mz
+                acc[6] += mag
         return sums
 
     def _foot_sums_numpy(self, n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -802,11 +820,10 @@ class World:
                 out = []
                 for sl in present_l:
                     acc = sums[sl]
-                    bid = self._frp_info[sl][2]
-                    rot = d.xmat[bid].reshape(3, 3)
-                    body = d.xpos[bid]
-                    pw = np.array(acc[3:6]) / acc[6] if acc[6] > 1e-12 else body
-                    out.append((sl, rot.T @ (pw - body), rot.T @ np.array(acc[0:3])))
+                    v = np.array(acc)
+                    rot_t, body = self._frp_frames[sl]
+                    pw = v[3:6] / acc[6] if acc[6] > 1e-12 else body
+                    out.append((sl, rot_t @ (pw - body), rot_t @ v[0:3]))
                 return out
             present = np.array(present_l, dtype=int)
             accs = np.array([sums[sl] for sl in present_l])
