@@ -90,6 +90,24 @@ class FootForce:
     force: np.ndarray
 
 
+def _rows(arr: np.ndarray, ranges: list[np.ndarray]) -> np.ndarray | None:
+    """A writable view of 1-D ``arr`` with one row per index array in ``ranges`` when each is
+    a run of consecutive indices, all of one length and equally spaced; else None."""
+    if not ranges:
+        return None
+    n = len(ranges[0])
+    starts = []
+    for idx in ranges:
+        if len(idx) != n or n == 0 or not (np.diff(idx) == 1).all():
+            return None
+        starts.append(int(idx[0]))
+    step = starts[1] - starts[0] if len(starts) > 1 else n
+    if step < n or any(b != starts[0] + k * step for k, b in enumerate(starts)):
+        return None
+    return np.lib.stride_tricks.as_strided(arr[starts[0] :], shape=(len(starts), n),
+                                           strides=(step * arr.itemsize, arr.itemsize))
+
+
 class _RobotState:
     """Per-robot mutable data that survives model recompiles."""
 
@@ -203,7 +221,7 @@ class World:
         self._time = 0.0
         self._ball_saved: tuple[np.ndarray, np.ndarray] | None = None
         self._frp_cache: dict[int, list[tuple[str, list[float]]]] | None = None
-        self._frp_arrays: list[tuple[int, np.ndarray, np.ndarray]] = []
+        self._frp_arrays: list[tuple[int, list[float]]] = []
         self._build()
 
     # ------------------------------------------------------------------ model management
@@ -297,6 +315,21 @@ class World:
         self._root_v = np.array([[r.root_d, r.root_d + 1, r.root_d + 2] for r in robots],
                                 dtype=int).reshape(-1, 3)
         self._torso = np.array([r.body_ids["torso"] for r in robots], dtype=int)
+        # robots laid out alike (the same joint count, equally spaced in the model): strided
+        # views of the joint, motor and root entries instead of gathers and scatters each cycle
+        self._q_view = _rows(d.qpos, [r.qadr for r in robots])
+        self._v_view = _rows(d.qvel, [r.vadr for r in robots])
+        self._vq_view = _rows(d.qpos, [r.vqadr for r in robots])
+        self._root_view = _rows(d.qvel, [r.root_d + np.arange(3) for r in robots])
+        self._rot_t = None  # torso rotations, transposed
+        t = self._torso.tolist()
+        step = t[1] - t[0] if len(t) > 1 else 1
+        if t and step > 0 and all(y - x == step for x, y in zip(t[:-1], t[1:], strict=True)):
+            self._rot_t = d.xmat[t[0] : t[-1] + 1 : step].reshape(-1, 3, 3).transpose(0, 2, 1)
+        shape = (-1,) if self._q_view is None else self._q_view.shape
+        self._t2, self._r2 = self._targets.reshape(shape), self._qref.reshape(shape)
+        self._low2, self._high2 = self._low.reshape(shape), self._high.reshape(shape)
+        self._acc3 = self._acc[:, :, None]
         self._ref_reset = not all(r.ref_ok for r in robots)
         self._all_prev = all(r.has_prev for r in robots)
 
@@ -494,14 +527,21 @@ class World:
                     r.qref[:] = qpos[r.qadr]
                     r.ref_ok = True
             self._ref_reset = False
-        q = qpos[self._qadr]
-        self.data.qvel[self._vadr] = self._targets + HOLD_GAIN * (self._qref - q)
-        qpos[self._vqadr] = 0.0
+        q = qpos[self._qadr] if self._q_view is None else self._q_view
+        cmd = self._t2 + HOLD_GAIN * (self._r2 - q)
+        if self._v_view is None:
+            self.data.qvel[self._vadr] = cmd.reshape(-1)
+        else:
+            self._v_view[...] = cmd
+        if self._vq_view is None:
+            qpos[self._vqadr] = 0.0
+        else:
+            self._vq_view[...] = 0.0
 
     def _advance_refs(self) -> None:
-        q = self.data.qpos[self._qadr]
-        ref = self._qref + self._targets * CYCLE
-        _clip(_clip(ref, q - HOLD_SLACK, q + HOLD_SLACK), self._low, self._high, out=self._qref)
+        q = self.data.qpos[self._qadr] if self._q_view is None else self._q_view
+        ref = self._r2 + self._t2 * CYCLE
+        _clip(_clip(ref, q - HOLD_SLACK, q + HOLD_SLACK), self._low2, self._high2, out=self._r2)
 
     def _update_acc(self) -> None:
         """ACC of every robot from the velocity change of the previous step (one 3x3
@@ -509,16 +549,18 @@ class World:
         if not self._robots:
             return
         d = self.data
-        v = d.qvel[self._root_v]
+        v = d.qvel[self._root_v] if self._root_view is None else self._root_view
         a = (v - self._prev) / CYCLE + _GRAVITY_UP
-        acc = (d.xmat[self._torso].reshape(-1, 3, 3).transpose(0, 2, 1) @ a[:, :, None])[:, :, 0]
+        rot_t = self._rot_t
+        if rot_t is None:
+            rot_t = d.xmat[self._torso].reshape(-1, 3, 3).transpose(0, 2, 1)
+        np.matmul(rot_t, a[:, :, None], out=self._acc3)
         if not self._all_prev:
             for k, r in enumerate(self._robots.values()):
                 if not r.has_prev:
-                    acc[k] = 0.0  # created in free fall
+                    self._acc[k] = 0.0  # created in free fall
                     r.has_prev = True
             self._all_prev = True
-        self._acc[:] = acc
         self._prev[:] = v
 
     def step(self) -> None:
@@ -689,7 +731,8 @@ class World:
         """FRP of every foot/toe in contact, in the order of the robot's bodies."""
         self._foot_cache()
         info = self._frp_info
-        return [FootForce(info[sl][1], p, f) for sl, p, f in self._frp_arrays if info[sl][0] == key]
+        return [FootForce(info[sl][1], np.array(v[0:3]), np.array(v[3:6]))
+                for sl, v in self._frp_arrays if info[sl][0] == key]
 
     def foot_force_values(self, key: int) -> list[tuple[str, list[float]]]:
         """``foot_forces`` as (name, [point x y z, force x y z]) with non-finite values as 0
@@ -703,8 +746,7 @@ class World:
             c = {}
             info = self._frp_info
             isfinite = math.isfinite
-            for sl, p, f in feet:
-                v = p.tolist() + f.tolist()
+            for sl, v in feet:
                 if not isfinite(sum(v)):
                     v = [x if isfinite(x) else 0.0 for x in v]
                 key, name, _ = info[sl]
@@ -803,9 +845,9 @@ class World:
         present = hit[:nslot].nonzero()[0]
         return present, sums[present]
 
-    def _all_foot_forces(self) -> list[tuple[int, np.ndarray, np.ndarray]]:
-        """(FRP slot, force-weighted contact point, summed force) of every foot/toe in contact,
-        points and forces in the part frame, slots increasing (robot by robot, body order)."""
+    def _all_foot_forces(self) -> list[tuple[int, list[float]]]:
+        """(FRP slot, [force-weighted contact point, summed force]) of every foot/toe in
+        contact, in the part frame, slots increasing (robot by robot, body order)."""
         d = self.data
         n = d.ncon
         if n == 0 or not self._frp_order:
@@ -823,7 +865,7 @@ class World:
                     v = np.array(acc)
                     rot_t, body = self._frp_frames[sl]
                     pw = v[3:6] / acc[6] if acc[6] > 1e-12 else body
-                    out.append((sl, rot_t @ (pw - body), rot_t @ v[0:3]))
+                    out.append((sl, (rot_t @ (pw - body)).tolist() + (rot_t @ v[0:3]).tolist()))
                 return out
             present = np.array(present_l, dtype=int)
             accs = np.array([sums[sl] for sl in present_l])
@@ -841,6 +883,7 @@ class World:
         pw = accs[:, 3:6] / np.where(ok, weight, 1.0)[:, None]
         if not ok.all():
             pw[~ok] = body[~ok]
-        points = (rot_t @ (pw - body)[:, :, None])[:, :, 0]
-        forces = (rot_t @ accs[:, 0:3, None])[:, :, 0]
-        return list(zip(present.tolist(), points, forces, strict=True))
+        vals = np.empty((len(present), 6))
+        vals[:, 0:3] = (rot_t @ (pw - body)[:, :, None])[:, :, 0]  # points
+        vals[:, 3:6] = (rot_t @ accs[:, 0:3, None])[:, :, 0]  # forces
+        return list(zip(present.tolist(), vals.tolist(), strict=True))
