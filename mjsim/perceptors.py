@@ -128,16 +128,19 @@ def _clip_all(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.
 def _clip_segments(a: np.ndarray, b: np.ndarray, da: np.ndarray,
                    db: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``_clip_all`` given the plane distances ``da``, ``db`` (n x 4) of the ends, with the
-    clipped ends as one n x 2 x 3 array (a', b')."""
+    clipped ends as one n x 2 x 3 array (a', b').
+
+    A segment is visible when what is left of it after every plane is longer than 1e-9 (of
+    its length). Both ends outside one plane leave nothing: that plane's t is 0, so t1 <= 0
+    <= t0."""
     na, nb = da < 0, db < 0
-    visible = ~_any(na & nb, axis=1)
     cross = na != nb  # da - db cannot be 0 there
-    t = np.where(cross, da / np.where(cross, da - db, 1.0), 0.0)
+    t = np.divide(da, da - db, out=np.zeros(da.shape), where=cross)
     ts = np.empty((a.shape[0], 2, 1))
-    _max(np.where(na, t, 0.0), axis=1, out=ts[:, 0, 0])
-    _min(np.where(nb, t, 1.0), axis=1, out=ts[:, 1, 0])
-    visible &= ts[:, 1, 0] - ts[:, 0, 0] > 1e-9
-    return visible, a[:, None, :] + ts * (b - a)[:, None, :]
+    t0, t1 = ts[:, 0, 0], ts[:, 1, 0]
+    _max(np.where(na, t, 0.0), axis=1, out=t0)
+    _min(np.where(nb, t, 1.0), axis=1, out=t1)
+    return t1 - t0 > 1e-9, a[:, None, :] + ts * (b - a)[:, None, :]
 
 
 _N_LINES = len(FIELD_LINES)
@@ -199,6 +202,7 @@ def _see_values(world: World, viewers: list[tuple[Observer, np.ndarray, np.rando
     order: list[int] = []  # rows in message order
     noise: list[int] = []  # for each, its row in the viewers' noise draws
     layout = []
+    counts = []  # rows per viewer
     first, line_row = 0, nobj
     for vi in range(nv):
         rows = per_viewer[vi]
@@ -210,29 +214,24 @@ def _see_values(world: World, viewers: list[tuple[Observer, np.ndarray, np.rando
         for j in range(first + c, first + c + n):
             noise += (j, j + n)
         layout.append((first, [r - vi * no for r in rows], n))
+        counts.append(c + 2 * n)
         first += c + 2 * n
         line_row += 2 * n
     vals = pol[np.array(order, dtype=int)]
     rngs = [rng for _, _, rng in viewers]
-    if first and any(g is not None for g in rngs):
-        counts = _counts(layout, first)
+    noisy = [g is not None for g in rngs]
+    if first and True in noisy:
         draws = [g.standard_normal((cnt, 3)) if g is not None and cnt else np.zeros((cnt, 3))
                  for g, cnt in zip(rngs, counts, strict=True)]
         z = draws[0] if nv == 1 else np.concatenate(draws)
-        z = z[np.array(noise, dtype=int)] * _SIGMAS
+        perm = np.array(noise, dtype=int)
+        z = z[perm] * _SIGMAS
         z[:, 0] *= vals[:, 0] / 100.0
-        if all(g is not None for g in rngs):
+        if False not in noisy:
             vals += z
         else:
-            mask = np.repeat([g is not None for g in rngs], counts)[np.array(noise, dtype=int)]
-            np.add(vals, z, out=vals, where=mask[:, None])
+            np.add(vals, z, out=vals, where=np.repeat(noisy, counts)[perm][:, None])
     return _finite(vals.reshape(-1)), layout
-
-
-def _counts(layout: list[tuple[int, list[int], int]], total: int) -> list[int]:
-    """Rows per viewer."""
-    starts = [ly[0] for ly in layout]
-    return [e - s for s, e in zip(starts, [*starts[1:], total], strict=True)]
 
 
 def see_many(world: World, viewers: list[tuple[Observer, np.ndarray, np.random.Generator | None]],

@@ -42,9 +42,14 @@ log = logging.getLogger("mjsim")
 _FLAT_CMD = re.compile(r"\(([^()\s]+)(?:[ \t]+([^()\s]+))?[ \t]*\)")
 
 
-def _flat(text: str) -> list[tuple[str, str]] | None:
-    """The (name, argument or "") pairs of a frame of flat commands, or None for anything
-    else (nested or malformed expressions). The same pairs as ``_FLAT_CMD.findall``."""
+_Flat = tuple[list[tuple[int, float]], list[tuple[str, str]], bool]
+
+
+def _flat(text: str, index: dict[str, int]) -> _Flat | None:
+    """A frame of flat commands: (hinge commands as (joint index, finite value), the other
+    commands as (name, argument or ""), whether (syn) was among them), or None for anything
+    else (nested or malformed expressions). The commands are those of ``_FLAT_CMD.findall``
+    when it matches every parenthesis; ``index`` maps effector names to joint indices."""
     n = text.count("(")
     if n != text.count(")"):
         return None
@@ -60,9 +65,32 @@ def _flat(text: str) -> list[tuple[str, str]] | None:
                     break
                 cmds.append((name, arg))
             else:
-                return cmds
+                return _sort_flat(cmds, index)
     cmds = _FLAT_CMD.findall(text)
-    return cmds if len(cmds) == n else None
+    return _sort_flat(cmds, index) if len(cmds) == n else None
+
+
+def _sort_flat(cmds: list[tuple[str, str]], index: dict[str, int]) -> _Flat:
+    isfinite = math.isfinite
+    vels: list[tuple[int, float]] = []
+    others: list[tuple[str, str]] = []
+    syn = False
+    for name, arg in cmds:
+        i = index.get(name) if arg else None
+        if i is not None:
+            try:
+                v = float(arg)
+            except ValueError:
+                v = atof(arg)
+            if isfinite(v):
+                vels.append((i, v))
+        elif name == "syn":
+            syn = True
+        else:
+            others.append((name, arg))
+    return vels, others, syn
+
+
 BEAM_NOISE_XY = 0.05
 BEAM_NOISE_ANGLE = 10.0
 MAX_OUTBUF = 4 * 1024 * 1024
@@ -226,6 +254,7 @@ class _Agent(_Client):
         self.offset = np.zeros(3)
         self.wait_since: float | None = None
         self.effectors: frozenset[str] = frozenset()
+        self.effector_index: dict[str, int] = {}  # effector -> joint index (robot type order)
         self.observer: pc.Observer | None = None
 
 
@@ -259,7 +288,9 @@ class Server:
         self._encoders: dict[int, mon.SceneEncoder] = {}
         self._touch_ball = False
         self._pending = False  # some agent has a pending scene, init or beam
-        self._signs_cache: dict[tuple[tuple[int, ...], tuple[float, ...]], np.ndarray] = {}
+        #: bumped whenever an agent's robot or side changes (and the world's body ids with it)
+        self._roster = 0
+        self._sides: tuple[int, list[float], np.ndarray, list[int], np.ndarray, np.ndarray] | None = None
         self._killed = False
         self._frames = None
         if render_dir:
@@ -350,11 +381,8 @@ class Server:
                 return
         for f in frames:
             text = f.decode("latin-1")
-            if isinstance(c, _Agent) and c.key is not None:
-                cmds = _flat(text)
-                if cmds is not None:
-                    self._flat_commands(c, cmds)
-                    continue
+            if isinstance(c, _Agent) and c.key is not None and self._flat_frame(c, text):
+                continue
             try:
                 exprs = parse(text)
             except ValueError as e:
@@ -372,31 +400,30 @@ class Server:
                     except Exception:  # noqa: BLE001 - never let one client crash the server
                         log.exception("connection %d: command %.80r failed", c.index, e)
 
-    def _flat_commands(self, a: _Agent, cmds: list[tuple[str, str]]) -> None:
-        """Fast path for frames of flat commands like ``(he1 0.5)(rle3 -1)(syn)``."""
-        w, key, effs = self.world, a.key, a.effectors
-        isfinite = math.isfinite
+    def _flat_frame(self, a: _Agent, text: str) -> bool:
+        """Carry out a frame made only of flat commands ``(name [arg])``, the usual per-cycle
+        message; False (and nothing done) for any other frame."""
+        cmds = _flat(text, a.effector_index)
+        if cmds is None:
+            return False
+        self._flat_apply(a, *cmds)
+        return True
+
+    def _flat_apply(self, a: _Agent, vels: list[tuple[int, float]],
+                    others: list[tuple[str, str]], syn: bool) -> None:
+        """The other commands in order, then the frame's hinge commands together (only
+        set_velocity touches the targets and no command moves a joint, so that is the same as
+        one by one)."""
         with self.lock:
-            vels: list[tuple[str, float]] = []
-            for name, arg in cmds:
-                if arg and name in effs:
-                    try:
-                        v = float(arg)
-                    except ValueError:
-                        v = atof(arg)
-                    if isfinite(v):
-                        vels.append((name, v))
-                elif name == "syn":
-                    a.synced = True
-                else:
-                    try:
-                        self._agent_command(a, [name, arg] if arg else [name])
-                    except Exception:  # noqa: BLE001 - never let one client crash the server
-                        log.exception("connection %d: command %.80r failed", a.index, name)
+            if syn:
+                a.synced = True
+            for name, arg in others:
+                try:
+                    self._agent_command(a, [name, arg] if arg else [name])
+                except Exception:  # noqa: BLE001 - never let one client crash the server
+                    log.exception("connection %d: command %.80r failed", a.index, name)
             if vels:
-                # only set_velocity touches the targets, and no command moves a joint, so
-                # applying the frame's hinge commands together is the same as one by one
-                w.set_velocities(key, vels)  # type: ignore[arg-type]
+                self.world.set_velocities_at(a.key, vels)  # type: ignore[arg-type]
 
     def _remove_closed(self) -> None:
         for c in [a for a in self._agents if a.closed]:
@@ -427,6 +454,7 @@ class Server:
                 self.world.remove_robot(a.key)
             a.key = None
             self._structure_changed = True
+            self._roster += 1
 
     # ------------------------------------------------------------------ agent commands
     def _agent_command(self, a: _Agent, e: list[Sexp]) -> None:
@@ -595,7 +623,9 @@ class Server:
                 # upstream builds every robot at (0, -1, 1.5); overlapping robots would blow
                 # up MuJoCo's contacts, so a robot built while that spot is taken moves on
                 a.key = w.add_robot(a.rtype, w.free_spot((0.0, -1.0, 1.5)), math.pi / 2)
+                self._roster += 1
                 a.effectors = frozenset(j.effector for j in w.joints(a.key))
+                a.effector_index = {j.effector: i for i, j in enumerate(w.joints(a.key))}
                 lim = pc.CALIBRATION_ERROR
                 a.offset = a.rng.uniform(-lim, lim, 3) if self.noise else np.zeros(3)
                 self._structure_changed = True
@@ -637,6 +667,7 @@ class Server:
         if why:
             return refuse(why)
         a.team, a.side, a.unum, a.report_unum = team, side, unum, True
+        self._roster += 1
         k = self._spots[side]
         self._spots[side] += 1
         col, row = divmod(k, int((20.0 - 1.6) // 1.2) + 1)
@@ -711,25 +742,26 @@ class Server:
         """Whether ``_enforce_positions`` would move anybody, for every robot at once (the
         same comparisons; the moves themselves are done one by one as before)."""
         w = self.world
-        keys, signs = [], []
-        for a in self._agents:
-            if a.key is not None and a.side is not None:
-                keys.append(a.key)
-                signs.append(-1.0 if a.side == "left" else 1.0)
-        if not keys:
-            return False
-        tkeys = tuple(keys)
-        ids, counts, starts = w.parts_of(tkeys)
-        ck = (tkeys, tuple(signs))
-        rep = self._signs_cache.get(ck)
+        sides = self._sides
+        if sides is None or sides[0] != self._roster:
+            keys, signs = [], []
+            for a in self._agents:
+                if a.key is not None and a.side is not None:
+                    keys.append(a.key)
+                    signs.append(-1.0 if a.side == "left" else 1.0)
+            if keys:
+                ids, counts, starts = w.parts_of(tuple(keys))
+                rep = np.repeat(signs, counts)
+            else:
+                ids, counts, starts, rep = np.zeros(0, dtype=int), [], np.zeros(0, dtype=int), None
+            sides = self._sides = (self._roster, signs, ids, counts, starts, rep)
+        _, signs, ids, counts, starts, rep = sides
         if rep is None:
-            if len(self._signs_cache) > 64:
-                self._signs_cache.clear()
-            rep = self._signs_cache[ck] = np.repeat(signs, counts)
+            return False
+        if kicking is None:
+            return bool(_any(rep * w.data.xpos[ids, 0] < BOX_MARGIN))
         pts = w.data.xpos[ids]
         into = rep * pts[:, 0] < BOX_MARGIN
-        if kicking is None:
-            return bool(_any(into))
         into_opp = np.logical_or.reduceat(into, starts)
         r = np.hypot(pts[:, 0], pts[:, 1])
         inside = np.logical_and.reduceat(r < CIRCLE_RADIUS - BOX_MARGIN, starts)

@@ -279,6 +279,7 @@ class World:
                 d.qpos[qa], d.qvel[da] = r.saved
         d.time = self._time
         self._frp_cache = None
+        self._geoms: list[int] | None = None
         self._bind_all(robots)
         self._apply_targets()
         mujoco.mj_forward(m, d)
@@ -291,6 +292,8 @@ class World:
         self._bad_qacc = d.warning[mujoco.mjtWarning.mjWARN_BADQACC]
         self._ball_xfrc = d.xfrc_applied[self._ball_body, :3]
         self._ball_v = d.qvel[self._ball_d : self._ball_d + 3]
+        self._ball_spin = d.qvel[self._ball_d + 3 : self._ball_d + 6]
+        self._ball_pos_q = d.qpos[self._ball_q : self._ball_q + 3]
         ends = np.cumsum([len(r.qadr) for r in robots], dtype=int)
         total = int(ends[-1]) if robots else 0
         self._qadr = np.concatenate([r.qadr for r in robots]) if robots else np.zeros(0, int)
@@ -400,7 +403,7 @@ class World:
         if n == 0:
             return False
         bg, rg = self.ball_geom, self._robot_geom_set
-        flat = d.contact.geom[:n].reshape(-1).tolist()  # geom1, geom2 of each contact
+        flat = self._contact_geoms()
         i = -1
         while True:
             try:
@@ -409,6 +412,15 @@ class World:
                 return False
             if flat[i ^ 1] in rg:  # the other geom of that contact
                 return True
+
+    def _contact_geoms(self) -> list[int]:
+        """geom1, geom2 of every contact of the last substep, flat (cached until the next
+        step)."""
+        g = self._geoms
+        if g is None:
+            d = self.data
+            g = self._geoms = d.contact.geom[: d.ncon].reshape(-1).tolist()
+        return g
 
     def is_robot_geom(self, geoms: np.ndarray) -> np.ndarray:
         """Which of the geom ids belong to a robot."""
@@ -454,6 +466,20 @@ class World:
                 continue
             vmax = vmax_l[i]
             targets[i] = vmax if value > vmax else -vmax if value < -vmax else value
+        r.targets[:] = targets
+
+    def set_velocities_at(self, key: int, commands: list[tuple[int, float]]) -> None:
+        """``set_velocities`` with joint indices (robot type order) instead of effector names."""
+        r = self._robots.get(key)
+        if r is None:
+            return
+        low, high, vmax_l = r.low_list, r.high_list, r.vmax_list
+        q = self.data.qpos[r.qadr].tolist()
+        targets = r.targets.tolist()
+        for i, value in commands:
+            if low[i] < q[i] < high[i]:
+                vmax = vmax_l[i]
+                targets[i] = vmax if value > vmax else -vmax if value < -vmax else value
         r.targets[:] = targets
 
     def place(self, key: int, pos: tuple[float, float, float], yaw: float | None) -> None:
@@ -508,14 +534,13 @@ class World:
     def set_ball(self, pos: tuple[float, float, float] | None = None,
                  vel: tuple[float, float, float] | None = None) -> None:
         """Teleport the ball and/or set its velocity (spin zeroed with a velocity)."""
-        d = self.data
         isfinite = math.isfinite
         if pos is not None and all(isfinite(v) for v in pos):
-            d.qpos[self._ball_q : self._ball_q + 3] = pos
+            self._ball_pos_q[:] = pos
         if vel is not None and all(isfinite(v) for v in vel):
-            d.qvel[self._ball_d : self._ball_d + 3] = vel
-            d.qvel[self._ball_d + 3 : self._ball_d + 6] = 0.0
-        mujoco.mj_kinematics(self.model, d)
+            self._ball_v[:] = vel
+            self._ball_spin[:] = 0.0
+        mujoco.mj_kinematics(self.model, self.data)
 
     # ------------------------------------------------------------------ stepping
     def _apply_targets(self) -> None:
@@ -573,6 +598,7 @@ class World:
         bad_before = self._bad_qacc.number
         mujoco.mj_step(m, d, nstep=SUBSTEPS)
         self._frp_cache = None
+        self._geoms = None
         self._time += CYCLE
         self._advance_refs()
         qpos, qvel = d.qpos, d.qvel
@@ -762,12 +788,11 @@ class World:
         contact after contact (plain loop)."""
         slot_of = self._frp_slot_of
         con = self.data.contact
-        geoms = con.geom[:n].tolist()
+        geoms = self._contact_geoms()
         adrs = con.efc_address[:n].tolist()
         sel = []
         for c in range(n):
-            g1, g2 = geoms[c]
-            s1, s2 = slot_of.get(g1), slot_of.get(g2)
+            s1, s2 = slot_of.get(geoms[2 * c]), slot_of.get(geoms[2 * c + 1])
             if (s1 is not None or s2 is not None) and adrs[c] >= 0:
                 sel.append((c, s1, s2))
         sums: dict[int, list[float]] = {}

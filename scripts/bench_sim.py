@@ -37,26 +37,46 @@ def _serve(q: mp.Queue, done: mp.Queue) -> None:
 
 
 class _Client:
+    """A minimal agent connection (the client shares the 2-core machine with the server)."""
+
     def __init__(self, port: int) -> None:
         self.s = socket.create_connection(("127.0.0.1", port))
         self.s.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-        self.buf = b""
+        self.buf = bytearray(1 << 17)
+        self.view = memoryview(self.buf)
+        self.start = self.end = 0  # unread bytes: buf[start:end]
 
     def send(self, text: str) -> None:
-        d = text.encode()
-        self.s.sendall(struct.pack(">I", len(d)) + d)
+        self.send_frame(_frame(text))
 
-    def recv(self) -> str:
+    def send_frame(self, data: bytes) -> None:
+        self.s.sendall(data)
+
+    def recv(self) -> int:
+        """Read one whole message; returns its length."""
         while True:
-            if len(self.buf) >= 4:
-                (n,) = struct.unpack(">I", self.buf[:4])
-                if len(self.buf) >= 4 + n:
-                    m, self.buf = self.buf[4 : 4 + n], self.buf[4 + n :]
-                    return m.decode()
-            c = self.s.recv(1 << 16)
-            if not c:
+            have = self.end - self.start
+            if have >= 4:
+                (n,) = struct.unpack_from(">I", self.buf, self.start)
+                if have >= 4 + n:
+                    self.start += 4 + n
+                    return n
+            if self.start:  # keep the unread tail at the front
+                self.buf[:have] = self.buf[self.start : self.end]
+                self.start, self.end = 0, have
+            if self.end == len(self.buf):  # a message larger than the buffer
+                self.view.release()
+                self.buf.extend(bytes(len(self.buf)))
+                self.view = memoryview(self.buf)
+            got = self.s.recv_into(self.view[self.end :])
+            if not got:
                 raise ConnectionError("server closed the connection")
-            self.buf += c
+            self.end += got
+
+
+def _frame(text: str) -> bytes:
+    d = text.encode()
+    return struct.pack(">I", len(d)) + d
 
 
 def run(n_agents: int, seconds: float) -> tuple[float, float]:
@@ -84,11 +104,12 @@ def run(n_agents: int, seconds: float) -> tuple[float, float]:
                 else:
                     c.send(ZERO)
         cycles = int(seconds / 0.02)
+        zero = _frame(ZERO)
         t0 = time.perf_counter()
         for _ in range(cycles):
             for c in clients:
                 c.recv()
-                c.send(ZERO)
+                c.send_frame(zero)
         wall = time.perf_counter() - t0
     finally:
         proc.terminate()
