@@ -106,6 +106,7 @@ MAX_SUM_TWO_TYPES = 9
 MIN_ROBOT_TYPES = 3
 BOX_MARGIN = 0.05  # parts' half size: body centres stand in for the bounding box
 _KICKING = {"KickOff_Left": "left", "KickOff_Right": "right"}
+_KICKOFF_MODES = ("KickOff_Left", "KickOff_Right")
 _any = np.logical_or.reduce
 
 
@@ -898,14 +899,18 @@ class Server:
         """Run one complete cycle (public for tests and benchmarks)."""
         self._poll(0.0)
         if self.sync:
-            self._wait_for_sync()
-        self._remove_closed()
+            self._wait_for_sync()  # returns with the closed connections removed, unless stopped
+        if not self.sync or self._stop.is_set():
+            self._remove_closed()
         self._send_percepts()
         with self.lock:
             self._apply_pending()
             self.world.step()
-            self._touch_ball = self._ball_touched()
-            events = self.referee.update(self.world.ball_pos(), self._touch_ball,
+            # the referee looks at touches only at a kick-off and at the ball only when it
+            # plays (it keeps neither)
+            ref = self.referee
+            self._touch_ball = ref.play_mode in _KICKOFF_MODES and self._ball_touched()
+            events = ref.update(self.world.ball_view(), self._touch_ball,
                                          any(a.key is not None for a in self._agents), CYCLE)
             for ev in events:
                 if ev.kind == "reset_ball":

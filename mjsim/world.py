@@ -749,6 +749,10 @@ class World:
         """Ball centre (world, m)."""
         return self.data.xpos[self._ball_body].copy()
 
+    def ball_view(self) -> np.ndarray:
+        """``ball_pos`` without the copy (a view into the data: read it, do not keep it)."""
+        return self.data.xpos[self._ball_body]
+
     def ball_vel(self) -> np.ndarray:
         """Ball linear velocity (world, m/s)."""
         return self.data.qvel[self._ball_d : self._ball_d + 3].copy()
@@ -798,12 +802,11 @@ class World:
         sums: dict[int, list[float]] = {}
         if not sel:
             return sums
-        lo = min(adrs[c] for c, _, _ in sel)
-        ef = self.data.efc_force[lo : max(adrs[c] for c, _, _ in sel) + 3].tolist()
+        ef = self.data.efc_force.tolist()  # few rows with few contacts
         frames, pos = con.frame[:n].tolist(), con.pos[:n].tolist()
         sqrt = math.sqrt
         for c, s1, s2 in sel:
-            a = adrs[c] - lo
+            a = adrs[c]
             fn, t1, t2 = ef[a], ef[a + 1], ef[a + 2]
             f0, f1, f2, f3, f4, f5, f6, f7, f8 = frames[c]
             # force of geom1 on geom2 (world)
