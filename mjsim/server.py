@@ -58,29 +58,14 @@ def _flat(text: str, index: dict[str, int]) -> _Flat | None:
         # whitespace but plain spaces; a single one between name and argument)
         pieces = text[1:-1].split(")(")
         if len(pieces) == n:
-            # split and sorted in one pass (as _sort_flat does)
-            isfinite = math.isfinite
-            vels: list[tuple[int, float]] = []
-            others: list[tuple[str, str]] = []
-            syn = False
+            cmds = []
             for piece in pieces:
                 name, sep, arg = piece.partition(" ")
                 if not name or " " in arg or (sep and not arg):
                     break
-                i = index.get(name) if arg else None
-                if i is not None:
-                    try:
-                        v = float(arg)
-                    except ValueError:
-                        v = atof(arg)
-                    if isfinite(v):
-                        vels.append((i, v))
-                elif name == "syn":
-                    syn = True
-                else:
-                    others.append((name, arg))
+                cmds.append((name, arg))
             else:
-                return vels, others, syn
+                return _sort_flat(cmds, index)
     cmds = _FLAT_CMD.findall(text)
     return _sort_flat(cmds, index) if len(cmds) == n else None
 
