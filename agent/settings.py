@@ -66,7 +66,7 @@ SCHEMA: dict[str, dict[str, Spec]] = {
         "pitch_max": Spec(float, 0.0, 40.0, deg=True), "accel_x": Spec(float, 0.05, 5.0),
         "accel_y": Spec(float, 0.05, 5.0), "accel_omega": Spec(float, 5.0, 1440.0, deg=True),
     },
-    "control": {"p_gain": Spec(float, 0.1, 50.0), "feed_forward": Spec(bool)},
+    "control": {"p_gain": Spec(float, 0.1, 50.0), "feed_forward": Spec(bool), "scale_legs": Spec(bool)},
     "balance": {
         "gyro_pitch_ankle": Spec(float, -1.0, 1.0), "gyro_roll_ankle": Spec(float, -1.0, 1.0),
         "gyro_roll_hip": Spec(float, -1.0, 1.0), "tilt_pitch_ankle": Spec(float, -3.0, 3.0),
@@ -78,7 +78,7 @@ SCHEMA: dict[str, dict[str, Spec]] = {
 }
 # omnidirectional walking: [gait] keys that differ from the paper's scripted walks, and the lean
 SCHEMA["omni"] = {**SCHEMA["gait"], "trunk_pitch": Spec(float, 0.0, 20.0, deg=True)}
-_PER_TYPE = ("gait", "balance")  # sections robot_types.toml may override
+_PER_TYPE = ("gait", "balance", "control")  # sections robot_types.toml may override
 
 
 @dataclass(frozen=True, slots=True)
@@ -147,11 +147,11 @@ def load_settings(robot_type: int = 0, user_file: str | Path | None = None,
 
 
 def _regroup(flat: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
-    """robot_types.toml lists gait and balance keys flat; put each under its section."""
+    """robot_types.toml lists gait, balance and control keys flat; put each under its section."""
     out: dict[str, dict[str, Any]] = {}
     for key, value in flat.items():
         section = next((s for s in _PER_TYPE if key in SCHEMA[s]), None)
         if section is None:
-            raise SettingsError(f"robot_types.toml: unknown key {key!r} (allowed: gait and balance keys)")
+            raise SettingsError(f"robot_types.toml: unknown key {key!r} (allowed: gait, balance and control keys)")
         out.setdefault(section, {})[key] = value
     return out

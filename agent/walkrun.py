@@ -199,7 +199,7 @@ def run_walk(spec: WalkSpec, host: str, port: int, monitor_port: int, robot_type
     sched = (OmniSchedule(spec, gen.cfg.lead_in, float(settings["balance.heading_gain"]))
              if spec.name is None else None)
     ctl = settings.section("control")
-    servo = Servo(robot_type, float(ctl["p_gain"]), bool(ctl["feed_forward"]))
+    servo = Servo(robot_type, float(ctl["p_gain"]), bool(ctl["feed_forward"]), bool(ctl["scale_legs"]))
     gains = BalanceGains.from_settings(settings.section("balance"))
     session = WalkSession(gen, robot_type, servo, Balance(gains), FallDetector(gains.fall_angle), sched)
     if sched is not None:

@@ -27,12 +27,22 @@ def smooth_step(s: float) -> float:
     return 0.5 - 0.5 * math.cos(math.pi * s)
 
 
-class Servo:
-    """Target angles two cycles ahead → hinge commands; remembers the velocity already sent."""
+LEGS = ("rlj", "llj")  # perceptor prefixes of the two legs' joints
 
-    def __init__(self, robot_type: int = 0, gain: float = 7.5, feed_forward: bool = True) -> None:
+
+class Servo:
+    """Target angles two cycles ahead → hinge commands; remembers the velocity already sent.
+
+    A velocity beyond a joint's max speed is clipped joint by joint, or, with ``scale_legs``, the
+    whole leg is slowed by the same factor so that its joint-space direction (and so the foot's
+    orientation along the path) is kept when one joint saturates: robot types whose leg joints
+    have different max speeds (type 2: ankle pitch 8.8, roll 3.5 rad/s) walk faster that way."""
+
+    def __init__(self, robot_type: int = 0, gain: float = 7.5, feed_forward: bool = True,
+                 scale_legs: bool = False) -> None:
         self.ctrl = JointController(robot_type, gain)  # gain (1/s), joint specs, hold-all
         self.feed_forward = feed_forward
+        self.scale_legs = scale_legs
         self._sent: dict[str, float] = {}  # perceptor → rad/s sent last cycle
         self.held = 0
 
@@ -49,8 +59,7 @@ class Servo:
         g = self.ctrl.gain
         k_ff = max(0.0, 1.0 - g * CYCLE) / CYCLE if self.feed_forward else 0.0
         specs = self.ctrl.specs
-        out = []
-        sent: dict[str, float] = {}
+        wanted: dict[str, float] = {}
         for name, t in target.items():
             spec = specs[name]
             q = angles.get(name)
@@ -66,7 +75,20 @@ class Servo:
                 if extra is not None:
                     dv = extra.get(name, 0.0)
                     v += dv if math.isfinite(dv) else 0.0
-                v = spec.clip_speed(v)
+            wanted[name] = v
+        if self.scale_legs:
+            for leg in LEGS:
+                over = max((abs(v) / specs[n].max_speed for n, v in wanted.items() if n.startswith(leg)),
+                           default=0.0)
+                if over > 1.0:
+                    for n in wanted:
+                        if n.startswith(leg):
+                            wanted[n] /= over
+        out = []
+        sent: dict[str, float] = {}
+        for name, v in wanted.items():
+            spec = specs[name]
+            v = spec.clip_speed(v)
             sent[name] = v
             out.append(hinge(spec.effector, v))
         self._sent = sent

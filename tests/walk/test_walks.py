@@ -56,6 +56,17 @@ def test_other_types_walk_forward(embedded: tuple[str, int, int], robot_type: in
     assert r.measured[0] > 0.05  # it walked forward, at least half of the 0.1 m
 
 
+@pytest.mark.parametrize("robot_type", [2, 3])
+def test_other_types_walk_omnidirectionally_at_speed(embedded: tuple[str, int, int], robot_type: int) -> None:
+    """Type 2 (ankle roll 3.47 rad/s) needs its leg slowed as one (scale_legs in robot_types.toml)
+    to walk 0.5 m/s; type 3 (longer legs) shares it."""
+    r = run_walk(WalkSpec(vx=0.5, seconds=10.0), *embedded, robot_type=robot_type, max_seconds=60)
+    assert not r.fell, f"type {robot_type} fell on its {r.fall_side}"
+    assert r.measured is not None
+    print(f"\nomnidirectional type {robot_type}: {r.measured[0]:.2f} m in 10 s at 0.5 m/s commanded")
+    assert r.measured[0] >= 3.0
+
+
 def test_independent_mode_walks(embedded: tuple[str, int, int]) -> None:
     """Each hip free. (At η = 20° this mode needs θ1 up to +5°, beyond the server's +1° stop, which
     is why the coupled solution is the default: it keeps the shared joint inside its range.)"""
