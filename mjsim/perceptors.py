@@ -179,15 +179,9 @@ def _see_values(world: World, viewers: list[tuple[Observer, np.ndarray, np.rando
     nv, m = len(viewers), pts.shape[0]
     no = m - 2 * _N_LINES  # objects per viewer
     heads = world.body_index(tuple(o.key for o, _, _ in viewers), ("head",))
-    off = viewers[0][1]
-    if nv == 1 and isinstance(off, np.ndarray) and off.dtype == np.float64 and off.shape == (3,):
-        # one viewer: the same products as a plain matrix product, without the gathers
-        h = heads[0]
-        local = ((pts - xpos[h]) @ xmat[h].reshape(3, 3) + off)[None]
-    else:
-        offsets = np.array([off for _, off, _ in viewers], dtype=float)
-        local = ((pts - xpos[heads][:, None, :]) @ xmat[heads].reshape(nv, 3, 3)
-                 + offsets[:, None, :])
+    offsets = np.array([off for _, off, _ in viewers], dtype=float)
+    local = ((pts - xpos[heads][:, None, :]) @ xmat[heads].reshape(nv, 3, 3)
+             + offsets[:, None, :])
     ends = local[:, no:]
     dist = ends @ _PLANES.T
     ok, clipped = _clip_segments(ends[:, :_N_LINES].reshape(-1, 3),
@@ -196,13 +190,10 @@ def _see_values(world: World, viewers: list[tuple[Observer, np.ndarray, np.rando
     kk = ok.nonzero()[0].tolist()  # visible lines, viewer after viewer
     # rows: every viewer's objects, then the visible lines' clipped ends (first, second, ...)
     nobj = nv * no
-    pol = _polar(np.concatenate([local[:, :no].reshape(-1, 3), clipped[ok].reshape(-1, 3)]))
-    if nv == 1:
-        lines = [len(kk)]
-    else:
-        lines = [0] * nv
-        for k in kk:
-            lines[k // _N_LINES] += 1
+    pol = _polar(np.concatenate([local[:, :no].reshape(-1, 3), clipped[kk].reshape(-1, 3)]))
+    lines = [0] * nv
+    for k in kk:
+        lines[k // _N_LINES] += 1
     per_viewer: list[list[int]] = [[] for _ in range(nv)]
     half = VIEW_HALF_ANGLE
     for r, (dd, hh, vv) in enumerate(pol[:nobj].tolist()):
