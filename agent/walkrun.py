@@ -96,12 +96,10 @@ def make_generator(spec: WalkSpec, robot_type: int, settings: Settings) -> WalkG
     if spec.name is not None:
         plan = paper_plan(spec.name, cfg, resolve(cfg, model).geo)
         return WalkGenerator(model, cfg, spec.mode, plan, eta)  # type: ignore[arg-type]
-    WalkGenerator(model, cfg, "none", None, eta, validate=False)  # η out of the configured range → GaitError
+    check = WalkGenerator(model, cfg, spec.mode, None, eta, validate=False)  # type: ignore[arg-type]
+    check.set_command(spec.vx, spec.vy, spec.omega)  # η or command out of range → typed error, no motion
     cfg = replace(cfg, pitch_min=min(0.0, eta), pitch_max=max(0.0, eta))
-    gen = WalkGenerator(model, cfg, spec.mode, None, eta)  # type: ignore[arg-type]
-    gen_check = WalkGenerator(model, cfg, spec.mode, None, eta, validate=False)  # type: ignore[arg-type]
-    gen_check.set_command(spec.vx, spec.vy, spec.omega)  # raises LimitError before any motion
-    return gen
+    return WalkGenerator(model, cfg, spec.mode, None, eta)  # type: ignore[arg-type]
 
 
 class OmniSchedule:

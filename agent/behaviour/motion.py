@@ -43,6 +43,7 @@ class Servo:
         self.ctrl = JointController(robot_type, gain)  # gain (1/s), joint specs, hold-all
         self.feed_forward = feed_forward
         self.scale_legs = scale_legs
+        self._legs = tuple(tuple(n for n in self.ctrl.specs if n.startswith(p)) for p in LEGS)
         self._sent: dict[str, float] = {}  # perceptor → rad/s sent last cycle
         self.held = 0
 
@@ -77,12 +78,11 @@ class Servo:
                     v += dv if math.isfinite(dv) else 0.0
             wanted[name] = v
         if self.scale_legs:
-            for leg in LEGS:
-                over = max((abs(v) / specs[n].max_speed for n, v in wanted.items() if n.startswith(leg)),
-                           default=0.0)
+            for leg in self._legs:
+                over = max((abs(wanted[n]) / specs[n].max_speed for n in leg if n in wanted), default=0.0)
                 if over > 1.0:
-                    for n in wanted:
-                        if n.startswith(leg):
+                    for n in leg:
+                        if n in wanted:
                             wanted[n] /= over
         out = []
         sent: dict[str, float] = {}
