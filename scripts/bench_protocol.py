@@ -31,7 +31,6 @@ import importlib
 import json
 import math
 import os
-import platform
 import re
 import statistics
 import sys
@@ -43,25 +42,14 @@ from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "scripts"))
+
+from benchutil import machine  # noqa: E402
 
 import agent  # noqa: E402
 from agent import parse_perception  # noqa: E402
 
 FIXTURES = ROOT / "tests" / "fixtures" / "rcssserver3d-0.7.3"
-
-
-def machine() -> str:
-    """One line naming this machine: CPUs, CPU model, Python, date (figures are labelled with it)."""
-    model = platform.processor() or "unknown CPU"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.partition(":")[2].strip()
-                break
-    except OSError:
-        pass
-    return (f"{os.cpu_count()} CPUs, {model}, Python {platform.python_version()}, "
-            f"{time.strftime('%Y-%m-%d %H:%M')}, load {os.getloadavg()[0]:.1f}")
 
 
 def recorded() -> list[bytes]:
