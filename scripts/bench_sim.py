@@ -1,19 +1,41 @@
-"""Benchmark mjsim in sync mode: simulated seconds per wall second, protocol included.
+"""Benchmark servers in sync mode: simulated seconds per wall second, protocol included.
 
-Runs the server in a child process and 1 agent, then 2 v 2 agents (zero velocities + syn)
-in this process, and prints the speed relative to real time.
+The same minimal client (in this process: connect, scene, init, beam, then zero velocities +
+``(syn)`` every cycle, in lockstep) measures 1 agent and 2 v 2 agents on:
+  * the embedded simulator (mjsim, started in a child process for each run);
+  * the reference, rcssserver3d 0.7.3, in the same run: ``--rcss`` starts a local one for each run
+    (binary from env ``RCSS_BIN``, else ``rcssserver3d`` on ``PATH``, else the install prefix
+    /opt/rcssserver3d; sync mode, single-threaded), ``--server HOST:PORT`` uses a running one (it
+    must be in sync mode, with no other agents).
+Runs alternate between the servers (``--repeat`` rounds); each figure is the best and the median;
+the ratio embedded / reference is of the best figures (goal: >= 1, issue #12). "server alone" is
+simulated seconds per CPU second of the server process (local servers only).
 
-    /tmp/venv/bin/python scripts/bench_sim.py [--seconds 20]
+    python scripts/bench_sim.py [--seconds 20] [--repeat 3] [--rcss | --server HOST:PORT] [--quick] [--json]
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
+import json
 import multiprocessing as mp
 import os
+import re
+import shutil
+import signal
 import socket
+import statistics
 import struct
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from benchutil import machine  # noqa: E402
 
 EFFECTORS = [
     "he1", "he2", "rae1", "rae2", "rae3", "rae4", "lae1", "lae2", "lae3", "lae4",
@@ -21,11 +43,10 @@ EFFECTORS = [
     "lle6",
 ]
 ZERO = "".join(f"({e} 0)" for e in EFFECTORS) + "(syn)"
+SETTLE = 52  # cycles of join, beam and settling before the timed cycles
 
 
 def _serve(q: mp.Queue, done: mp.Queue) -> None:
-    import signal
-
     import mjsim
 
     srv = mjsim.Server(sync=True, agent_port=0, monitor_port=0, seed=0)
@@ -37,10 +58,10 @@ def _serve(q: mp.Queue, done: mp.Queue) -> None:
 
 
 class _Client:
-    """A minimal agent connection (the client shares the 2-core machine with the server)."""
+    """A minimal agent connection (the client shares the machine with the server)."""
 
-    def __init__(self, port: int) -> None:
-        self.s = socket.create_connection(("127.0.0.1", port))
+    def __init__(self, host: str, port: int) -> None:
+        self.s = socket.create_connection((host, port), timeout=60)
         self.s.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self.buf = bytearray(1 << 17)
         self.view = memoryview(self.buf)
@@ -73,27 +94,26 @@ class _Client:
                 raise ConnectionError("server closed the connection")
             self.end += got
 
+    def close(self) -> None:
+        self.view.release()
+        self.s.close()
+
 
 def _frame(text: str) -> bytes:
     d = text.encode()
     return struct.pack(">I", len(d)) + d
 
 
-def run(n_agents: int, seconds: float) -> tuple[float, float]:
-    """(simulated s per wall s, simulated s per server CPU s) for ``n_agents`` agents."""
-    q: mp.Queue = mp.Queue()
-    done: mp.Queue = mp.Queue()
-    proc = mp.Process(target=_serve, args=(q, done), daemon=True)
-    proc.start()
-    port = q.get(timeout=30)
+def drive(host: str, port: int, n_agents: int, seconds: float) -> float:
+    """Connect ``n_agents`` agents, settle, then time ``seconds`` of lockstep cycles; wall seconds."""
+    # connect everybody first: in sync mode the server then waits for every scene, so
+    # all robots are built in the same cycle and the lockstep below cannot deadlock
+    clients = [_Client(host, port) for _ in range(n_agents)]
     try:
-        # connect everybody first: in sync mode the server then waits for every scene, so
-        # all robots are built in the same cycle and the lockstep below cannot deadlock
-        clients = [_Client(port) for _ in range(n_agents)]
         for c in clients:
             c.send("(scene rsg/agent/nao/nao_hetero.rsg 0)")
         replies = [0] * n_agents
-        for _ in range(52):  # join, beam, settle (lockstep)
+        for _ in range(SETTLE):  # join, beam, settle (lockstep)
             for k, c in enumerate(clients):
                 c.recv()
                 replies[k] += 1
@@ -110,26 +130,203 @@ def run(n_agents: int, seconds: float) -> tuple[float, float]:
             for c in clients:
                 c.recv()
                 c.send_frame(zero)
-        wall = time.perf_counter() - t0
+        return time.perf_counter() - t0
+    finally:
+        for c in clients:
+            c.close()
+
+
+def run_embedded(n_agents: int, seconds: float) -> tuple[float, float]:
+    """(simulated s per wall s, simulated s per server CPU s) on a fresh embedded simulator."""
+    q: mp.Queue = mp.Queue()
+    done: mp.Queue = mp.Queue()
+    proc = mp.Process(target=_serve, args=(q, done), daemon=True)
+    proc.start()
+    port = q.get(timeout=60)
+    try:
+        wall = drive("127.0.0.1", port, n_agents, seconds)
     finally:
         proc.terminate()
     cpu, simulated = done.get(timeout=30)
     proc.join(5)
-    return cycles * 0.02 / wall, simulated / cpu
+    return int(seconds / 0.02) * 0.02 / wall, simulated / cpu
 
 
-def main() -> None:
+# --- the reference server ---------------------------------------------------------------------
+
+
+class _MiniRcss:
+    """Stand-in starter for a local rcssserver3d, used when the project's starter is not there.
+
+    Copies the installed spark.rb / rcssserver3d.rb into a temporary ``HOME/.simspark`` with sync
+    mode, single-threaded, no real time (the server prefers those user copies), runs the binary on
+    free ports and waits until they accept.
+    """
+
+    def __init__(self, sync: bool = True) -> None:
+        binary = os.environ.get("RCSS_BIN") or shutil.which("rcssserver3d")
+        if not binary and os.access("/opt/rcssserver3d/bin/rcssserver3d", os.X_OK):
+            binary = "/opt/rcssserver3d/bin/rcssserver3d"
+        if not binary:
+            raise FileNotFoundError("no rcssserver3d: set RCSS_BIN or put it on PATH")
+        self.binary = Path(binary).resolve()
+        self.host = "127.0.0.1"
+        self.agent_port = self.monitor_port = 0
+        self.proc: subprocess.Popen[bytes] | None = None
+        self.sync = sync
+
+    def start(self) -> _MiniRcss:
+        self.dir = Path(tempfile.mkdtemp(prefix="bench-rcss-"))
+        dot = self.dir / ".simspark"
+        dot.mkdir()
+        share = self.binary.parent.parent / "share"
+        sets = {"spark.rb": {"serverMultiThreadedMode": "false", "threadedAgentControl": "false",
+                             "agentSyncMode": "true" if self.sync else "false"},
+                "rcssserver3d.rb": {"enableRealTimeMode": "false" if self.sync else "true"}}
+        for name, sub in (("spark.rb", "simspark"), ("rcssserver3d.rb", "rcssserver3d")):
+            text = (share / sub / name).read_text()
+            for var, val in sets[name].items():
+                text = re.sub(rf"^\${var}\s*=.*$", f"${var} = {val}", text, flags=re.MULTILINE)
+            (dot / name).write_text(text)
+        ports = []
+        for _ in range(2):
+            with socket.socket() as s:
+                s.bind(("", 0))
+                ports.append(s.getsockname()[1])
+        self.agent_port, self.monitor_port = ports
+        self.proc = subprocess.Popen(
+            [str(self.binary), "--agent-port", str(ports[0]), "--server-port", str(ports[1])],
+            cwd=dot, env=dict(os.environ, HOME=str(self.dir)), stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            if self.proc.poll() is not None:
+                raise RuntimeError(f"rcssserver3d exited with {self.proc.returncode} at start-up")
+            try:
+                socket.create_connection((self.host, ports[0]), timeout=0.5).close()
+                return self
+            except OSError:
+                time.sleep(0.1)
+        self.stop()
+        raise RuntimeError("rcssserver3d did not accept connections within 30 s")
+
+    def stop(self) -> None:
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGINT)
+            try:
+                self.proc.wait(5)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        self.proc = None
+        if hasattr(self, "dir"):
+            shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def rcss_starter() -> tuple[Any, str]:
+    """The project's local-server starter if present (its module may move), else :class:`_MiniRcss`."""
+    for name in ("agent", "agent.rcss_local", "agent.comm", "agent.comm.rcss_local"):
+        try:
+            cls = importlib.import_module(name).LocalRcssServer
+            return cls, f"{name}.LocalRcssServer"
+        except (ImportError, AttributeError):
+            continue
+    return _MiniRcss, "the script's own starter"
+
+
+def _cpu_seconds(pid: int) -> float:
+    """utime + stime of a process (Linux /proc)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def run_rcss_local(starter: Any, n_agents: int, seconds: float) -> tuple[float, float]:
+    """(simulated s per wall s, simulated s per server CPU s) on a fresh local rcssserver3d."""
+    srv = starter(sync=True).start()
+    try:
+        pid = srv.proc.pid
+        cpu0 = _cpu_seconds(pid)
+        wall = drive(srv.host, srv.agent_port, n_agents, seconds)
+        cpu = _cpu_seconds(pid) - cpu0
+    finally:
+        srv.stop()
+    simulated = (int(seconds / 0.02) + SETTLE) * 0.02
+    return int(seconds / 0.02) * 0.02 / wall, simulated / cpu if cpu > 0 else float("nan")
+
+
+def run_remote(host: str, port: int, n_agents: int, seconds: float) -> tuple[float, float]:
+    wall = drive(host, port, n_agents, seconds)
+    time.sleep(1.0)  # let the server drop the agents before the next run
+    return int(seconds / 0.02) * 0.02 / wall, float("nan")
+
+
+def main(argv: list[str] | None = None) -> int:
     """Print the benchmark figures."""
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per run")
-    args = p.parse_args()
-    for n, label, goal in ((1, "1 agent", "goal >= 50; rcssserver3d 0.7.3: ~46"),
-                           (4, "2 v 2  ", "goal >= 20; rcssserver3d 0.7.3 with 2: ~28")):
-        wall, cpu = run(n, args.seconds)
-        print(f"{label}: {wall:6.1f} x real time ({goal}); server alone "
-              f"{cpu:6.1f} simulated s per CPU s", flush=True)
-    print(f"(load average now {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs)")
+    p.add_argument("--repeat", type=int, default=3, help="runs per server and team size")
+    ref = p.add_mutually_exclusive_group()
+    ref.add_argument("--rcss", action="store_true", help="start a local rcssserver3d as the reference")
+    ref.add_argument("--server", metavar="HOST:PORT", help="a running server in sync mode as the reference")
+    p.add_argument("--no-embedded", action="store_true", help="measure the reference only")
+    p.add_argument("--quick", action="store_true", help="5 simulated s, 1 run each")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    a = p.parse_args(argv)
+    seconds, repeat = (5.0, 1) if a.quick else (a.seconds, a.repeat)
+
+    servers: dict[str, Any] = {}
+    if not a.no_embedded:
+        servers["embedded"] = run_embedded
+    note = "reference: none (--rcss or --server HOST:PORT to measure rcssserver3d in the same run)"
+    if a.rcss:
+        starter, how = rcss_starter()
+        try:
+            binary = starter(sync=True).binary
+            servers["rcssserver3d"] = lambda n, s: run_rcss_local(starter, n, s)
+            note = f"reference: local rcssserver3d {binary}, started by {how}"
+        except Exception as e:  # noqa: BLE001 - say why, measure the rest
+            note = f"reference: no local rcssserver3d ({e})"
+    elif a.server:
+        host, _, port = a.server.rpartition(":")
+        servers["server"] = lambda n, s: run_remote(host or "127.0.0.1", int(port), n, s)
+        note = f"reference: the server at {a.server}"
+    if not a.json:
+        print(f"machine: {machine()}")
+        print(note)
+        print(f"{repeat} runs of {seconds:g} simulated s each; simulated s per wall s, best / median", flush=True)
+
+    results: dict[str, Any] = {}
+    for n, label in ((1, "1 agent"), (4, "2 v 2")):
+        runs: dict[str, list[tuple[float, float]]] = {k: [] for k in servers}
+        for _ in range(repeat):  # alternate: load changes hit every server alike
+            for k, fn in servers.items():
+                runs[k].append(fn(n, seconds))
+        row: dict[str, Any] = {}
+        for k, rs in runs.items():
+            w = [r[0] for r in rs]
+            c = [r[1] for r in rs]
+            row[k] = {"best": max(w), "median": statistics.median(w), "cpu_best": max(c)}
+        refs = [k for k in row if k != "embedded"]
+        if "embedded" in row and refs:
+            row["ratio"] = row["embedded"]["best"] / row[refs[0]]["best"]
+        results[label] = row
+        if not a.json:
+            parts = []
+            for k, v in row.items():
+                if k == "ratio":
+                    continue
+                cpu = "" if v["cpu_best"] != v["cpu_best"] else f", server alone {v['cpu_best']:.1f}/CPU s"
+                parts.append(f"{k} {v['best']:6.1f} / {v['median']:<6.1f}x{cpu}")
+            ratio = f";  embedded / reference {row['ratio']:.2f}" if "ratio" in row else ""
+            print(f"{label:8s}: " + ";  ".join(parts) + ratio, flush=True)
+    load = os.getloadavg()[0]
+    if a.json:
+        print(json.dumps({"machine": machine(), "reference": note, "seconds": seconds, "repeat": repeat,
+                          "results": results}, indent=1))
+    else:
+        print(f"(load average now {load:.1f} on {os.cpu_count()} CPUs; goal: embedded / reference >= 1)")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())
