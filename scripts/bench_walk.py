@@ -4,27 +4,87 @@ Prints: the forward speed reached without falling over (at least) 20 m of omnidi
 (goal ≥ 0.5 m/s; the distance covered over the commanded time, ramps included), the turn rate in
 place (goal ≥ 90°/s), and the agent's think time per cycle (parse + gait + solve + encode, goal
 ≤ 1 ms median). Ground truth from the monitor stream.
+
+The walks run on the embedded simulator and, in the same run, on a reference server when one is
+given: ``--server HOST:PORT`` (a running rcssserver3d in sync mode; its monitor port from
+``--monitor-port``, default PORT + 100) or ``--rcss`` (a fresh local rcssserver3d per walk, found as
+bench_sim.py finds it); ``--no-embedded`` walks on the reference only. The think time is measured
+on recorded perceptions, labelled with the machine.
+
+    python scripts/bench_walk.py [--server HOST:PORT | --rcss] [--speeds 0.5,0.6] [--turn-rates 90]
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import importlib
 import math
 import statistics
+import sys
 import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
 
 import mjsim
-from agent.behaviour.motion import Servo
-from agent.behaviour.walk import WalkSession
-from agent.protocol import parse_perception
-from agent.settings import load_settings
-from agent.walkrun import OmniSchedule, WalkSpec, make_generator, run_walk
+from agent import parse_perception
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from benchutil import machine  # noqa: E402
 
 
-def _walk(spec: WalkSpec, overrides: dict[str, float], max_seconds: float) -> tuple[str, float, float, bool]:
-    settings = load_settings(0, overrides=overrides)
+def _pick(name: str, *modules: str) -> Any:
+    """``name`` from the first of ``modules`` that has it (agent's modules are being regrouped)."""
+    for m in modules:
+        try:
+            return getattr(importlib.import_module(m), name)
+        except (ImportError, AttributeError):
+            continue
+    raise ImportError(f"{name} not found in {', '.join(modules)}")
+
+
+Servo = _pick("Servo", "agent.behaviour.motion", "agent.skills.motion", "agent.skills")
+WalkSession = _pick("WalkSession", "agent.behaviour.walk", "agent.skills.walk", "agent.skills")
+load_settings = _pick("load_settings", "agent.settings", "agent")
+OmniSchedule = _pick("OmniSchedule", "agent.walkrun", "agent.scenarios.walk", "agent.scenarios")
+WalkSpec = _pick("WalkSpec", "agent.walkrun", "agent.scenarios.walk", "agent.scenarios")
+make_generator = _pick("make_generator", "agent.walkrun", "agent.scenarios.walk", "agent.scenarios")
+run_walk = _pick("run_walk", "agent.walkrun", "agent.scenarios.walk", "agent.scenarios")
+
+Target = Callable[[], contextlib.AbstractContextManager[tuple[str, int, int]]]
+
+
+@contextlib.contextmanager
+def embedded() -> Iterator[tuple[str, int, int]]:
     with mjsim.start_server(sync=True, seed=0) as srv:
-        r = run_walk(spec, "127.0.0.1", srv.agent_port, srv.monitor_port, 0, settings, max_seconds=max_seconds)
+        yield "127.0.0.1", srv.agent_port, srv.monitor_port
+
+
+def remote(host: str, port: int, monitor: int) -> Target:
+    @contextlib.contextmanager
+    def target() -> Iterator[tuple[str, int, int]]:
+        yield host, port, monitor
+        time.sleep(1.0)  # let the server drop the agent before the next walk
+    return target
+
+
+def local_rcss(starter: Any) -> Target:
+    @contextlib.contextmanager
+    def target() -> Iterator[tuple[str, int, int]]:
+        srv = starter(sync=True).start()
+        try:
+            yield srv.host, srv.agent_port, srv.monitor_port
+        finally:
+            srv.stop()
+    return target
+
+
+def _walk(spec: Any, overrides: dict[str, float], max_seconds: float,
+          target: Target = embedded) -> tuple[str, float, float, bool]:
+    settings = load_settings(0, overrides=overrides)
+    with target() as (host, port, mport):
+        r = run_walk(spec, host, port, mport, 0, settings, max_seconds=max_seconds)
     if r.measured is None:
         return "fell" if r.fell else "no ground truth", 0.0, 0.0, r.fell
     return "ok", r.measured[0], r.measured[2], r.fell
@@ -55,13 +115,38 @@ def main() -> None:
     ap.add_argument("--distance", type=float, default=20.0, help="m of forward walking per speed")
     ap.add_argument("--speeds", default="0.5,0.55,0.6,0.65", help="commanded forward speeds (m/s)")
     ap.add_argument("--turn-rates", default="60,90,120", help="commanded turn rates (deg/s)")
+    ref = ap.add_mutually_exclusive_group()
+    ref.add_argument("--server", metavar="HOST:PORT", help="also walk on this running server (sync mode)")
+    ref.add_argument("--rcss", action="store_true", help="also walk on a local rcssserver3d")
+    ap.add_argument("--monitor-port", type=int, help="the --server's monitor port (default PORT + 100)")
+    ap.add_argument("--no-embedded", action="store_true", help="walk on the reference server only")
     a = ap.parse_args()
-    print(f"forward speed over at least {a.distance:g} m (embedded simulator, robot type 0, coupled hips):")
+    print(f"machine: {machine()}")
+    servers: dict[str, Target] = {} if a.no_embedded else {"embedded simulator": embedded}
+    if a.server:
+        host, _, port = a.server.rpartition(":")
+        servers[f"server {a.server}"] = remote(host or "127.0.0.1", int(port),
+                                               a.monitor_port or int(port) + 100)
+    elif a.rcss:
+        from bench_sim import rcss_starter
+
+        starter, how = rcss_starter()
+        servers[f"local rcssserver3d ({how})"] = local_rcss(starter)
+    for label, target in servers.items():
+        walk_on(label, target, a)
+    tt = think_time(1500)
+    print(f"think time per cycle (parse + gait + solve + encode): median {statistics.median(tt):.0f} µs, "
+          f"p95 {sorted(tt)[int(0.95 * len(tt))]:.0f} µs (goal <= 1000 µs median)")
+
+
+def walk_on(server: str, target: Target, a: argparse.Namespace) -> None:
+    """Forward speed and turn rate on one server."""
+    print(f"forward speed over at least {a.distance:g} m ({server}, robot type 0, coupled hips):")
     best = 0.0
     for v in (float(s) for s in a.speeds.split(",")):
         secs = 1.2 * a.distance / v  # the robot covers a little less than commanded: walk long enough
         over = {"omni.vx_max": max(v, 0.65)}
-        status, dx, dyaw, fell = _walk(WalkSpec(vx=v, seconds=secs), over, secs + 30)
+        status, dx, dyaw, fell = _walk(WalkSpec(vx=v, seconds=secs), over, secs + 30, target)
         speed = dx / secs if not fell else 0.0
         enough = dx >= a.distance
         print(f"  command {v:.2f} m/s for {secs:5.1f} s: {status:4s} {dx:7.2f} m, "
@@ -69,12 +154,12 @@ def main() -> None:
               f"{'' if enough or fell else f' (short of {a.distance:g} m: not counted)'}")
         if not fell and enough:
             best = max(best, speed)
-    print(f"forward speed reached without falling: {best:.3f} m/s (goal >= 0.5)")
+    print(f"forward speed reached without falling ({server}): {best:.3f} m/s (goal >= 0.5)")
     best_turn = 0.0
     print("turn in place for 4 s:")
     for w in (float(s) for s in a.turn_rates.split(",")):
         over = {"gait.omega_max": max(w, 90.0)}
-        status, _, dyaw, fell = _walk(WalkSpec(omega=math.radians(w), seconds=4.0), over, 40)
+        status, _, dyaw, fell = _walk(WalkSpec(omega=math.radians(w), seconds=4.0), over, 40, target)
         # the gait ramps up and down: measured rotation over the commanded time, unwrapped by the command
         turns = round((math.radians(w) * 4.0 - dyaw) / (2 * math.pi))
         total = math.degrees(dyaw + 2 * math.pi * turns)
@@ -82,10 +167,7 @@ def main() -> None:
         print(f"  command {w:5.1f} deg/s: {status:4s} turned {total:7.1f} deg -> {rate:.1f} deg/s")
         if not fell:
             best_turn = max(best_turn, rate)
-    print(f"turn rate in place: {best_turn:.1f} deg/s (goal >= 90)")
-    tt = think_time(1500)
-    print(f"think time per cycle (parse + gait + solve + encode): median {statistics.median(tt):.0f} µs, "
-          f"p95 {sorted(tt)[int(0.95 * len(tt))]:.0f} µs (goal <= 1000 µs median)")
+    print(f"turn rate in place ({server}): {best_turn:.1f} deg/s (goal >= 90)")
 
 
 if __name__ == "__main__":
