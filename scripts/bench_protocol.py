@@ -11,6 +11,8 @@ Messages come from the recordings in tests/fixtures/rcssserver3d-0.7.3:
 Parsers timed on the same messages, same process, interleaved rounds:
   * ``ours``: ``agent.parse_perception`` (vision numbers converted on first use), and ``ours+views``
     (every number converted, every view object built: the fair figure against the peers);
+  * ``general``: our general parser (``parse_sexprs`` + field extraction), which the fast path
+    replaces for the canonical message layout: "fast path saves" = 1 - ours / general;
   * ``naive``: a straightforward S-expression parser written here (regex tokenizer, nested lists,
     then the same fields extracted into dicts, every number converted); always available, and
     checked to give the same values as ours;
@@ -317,6 +319,8 @@ def main(argv: list[str] | None = None) -> int:
             "ours+views": _loop(ours_views, msgs),
             "naive": _loop(naive_parse, msgs),
         }
+        if general is not None:  # what the fast path saves (issue #11 item 4: keep it if >= 20 %)
+            cands["general"] = _loop(lambda m: general(m.decode("latin-1")), msgs)
         if fcp is not None:
             cands["fcp"] = _loop_fcp(fcp.feed(msgs))
         per: dict[str, list[float]] = {k: [] for k in cands}
@@ -326,6 +330,8 @@ def main(argv: list[str] | None = None) -> int:
         row: dict[str, Any] = {"bytes": round(statistics.mean(len(m) for m in msgs)), "messages": len(msgs)}
         for k, v in per.items():
             row[k] = {"best_us": min(v), "median_us": statistics.median(v)}
+        if "general" in row:
+            row["fast path saves"] = 1.0 - row["ours"]["best_us"] / row["general"]["best_us"]
         for peer in ("naive", "fcp"):
             if peer in row:
                 row[f"{peer}/ours+views"] = row[peer]["best_us"] / row["ours+views"]["best_us"]
@@ -347,6 +353,8 @@ def main(argv: list[str] | None = None) -> int:
         ratios = f"   {row['naive/ours+views']:12.1f}x"
         if fcp:
             ratios += f"   {row['fcp/ours+views']:10.1f}x {row['fcp/ours']:9.1f}x"
+        if "fast path saves" in row:
+            ratios += f"   fast path saves {row['fast path saves']:4.0%} of the general parser's time"
         print(f"{name:13s} {row['bytes']:5d} {figs}{ratios}")
     if fcp:
         r = results["recorded"]["fcp/ours+views"]
