@@ -109,20 +109,17 @@ def main() -> None:
     L = R * [1, -1, 1] + rng.uniform(-0.01, 0.01, (n, 3))
     ps, et = rng.uniform(-0.5, 0.5, n), rng.uniform(-0.17, 0.5, n)
     args = [(tuple(R[i]), tuple(L[i]), float(ps[i]), float(et[i])) for i in range(a.calls)]
-    exact_runs = []
-    for _ in range(a.rounds):
-        t0 = time.perf_counter()
-        for r, lft, p, e in args:
-            solve_coupled(model, r, lft, p, e)
-        exact_runs.append((time.perf_counter() - t0) / a.calls)
-    best, med = min(exact_runs), statistics.median(exact_runs)
     # the peer: numeric least squares from the neutral standing pose, on the first problems
     z = -model.sole_height + 0.055
     neutral = solve_coupled(model, (0.0, -model.Hy, z), (0.0, model.Hy, z), 0.0, 0.0)
     x0 = np.r_[neutral.right, neutral.left[1:]]
     npeer = min(a.peer_calls, a.calls)
-    peer_runs, worst, agree = [], 0.0, 0
-    for rnd in range(a.rounds):
+    exact_runs, peer_runs, worst, agree = [], [], 0.0, 0
+    for rnd in range(a.rounds):  # interleaved: load changes hit both alike
+        t0 = time.perf_counter()
+        for r, lft, p, e in args:
+            solve_coupled(model, r, lft, p, e)
+        exact_runs.append((time.perf_counter() - t0) / a.calls)
         t0 = time.perf_counter()
         sols = [numeric_coupled(model, np.asarray(r), np.asarray(lft), p, e, x0)
                 for r, lft, p, e in args[:npeer]]
@@ -133,6 +130,7 @@ def main() -> None:
                 d = max(float(np.max(np.abs(qr - ex.right))), float(np.max(np.abs(ql - ex.left))))
                 worst = max(worst, d)
                 agree += d < 1e-6
+    best, med = min(exact_runs), statistics.median(exact_runs)
     pbest, pmed = min(peer_runs), statistics.median(peer_runs)
     bbest = math.inf
     for _ in range(a.rounds):
