@@ -144,6 +144,7 @@ def main() -> None:
           f"({npeer} problems; {agree} reach the exact angles within 1e-6 rad, worst {worst:.1e} rad)")
     print(f"{'speed-up exact / numeric':34s} {pbest / best:8.0f} x (same run, best / best)")
     print(f"{'solve_coupled_batch':34s} {n / bbest / 1e6:8.2f} M solutions/s (goal ≥ 1 M/s, N = {n})")
+    print(f"{'batch / one call at a time':34s} {best * n / bbest:8.1f} x (same run)")
     print()
     print(f"{'trajectory':18s} {'cycles':>6s} | {'(a) mean θ1: pos mm':>20s} {'yaw °':>7s} | "
           f"{'(b) θ1 = 0: pos mm':>19s} {'yaw °':>7s} | {'exact: pos mm':>13s} {'yaw °':>8s}")
