@@ -18,9 +18,10 @@ Parsers timed on the same messages, same process, interleaved rounds:
     checked to give the same values as ours;
   * ``fcp``: FCPCodebase's ``World_Parser.parse`` (github.com/m-abr/FCPCodebase, used from a checkout
     outside this project given by ``--fcp DIR`` or env ``FCP_DIR``; skipped, with the reason printed,
-    when absent). It is fed ``bytearray`` slices as its ``Server_Comm`` does, into its own ``World``;
-    its C++ extensions (ball predictor, localization) are not used by the parser and are stubbed
-    when not built. Issue #11 asks ``fcp / ours+views`` >= 5 on the recorded messages.
+    when absent). It converts every number it reads. It is fed ``bytearray`` slices as its
+    ``Server_Comm`` does, into its own ``World``; its C++ extensions (ball predictor, localization)
+    are not used by the parser and are stubbed when not built. Issue #11 asks >= 5x FCP's on the
+    recorded messages: both ratios are printed.
 Each figure is the best and the median of several rounds; ratios come from the same run.
 
     python scripts/bench_protocol.py [--rounds 7] [--number 2000] [--fcp DIR] [--quick] [--json]
@@ -357,9 +358,11 @@ def main(argv: list[str] | None = None) -> int:
             ratios += f"   fast path saves {row['fast path saves']:4.0%} of the general parser's time"
         print(f"{name:13s} {row['bytes']:5d} {figs}{ratios}")
     if fcp:
-        r = results["recorded"]["fcp/ours+views"]
-        print(f"issue #11: on the {results['recorded']['messages']} recorded messages ours (every number "
-              f"converted) is {r:.1f}x FCPCodebase's parser ({'meets' if r >= 5 else 'misses'} the >= 5x goal)")
+        rec = results["recorded"]
+        r, rv = rec["fcp/ours"], rec["fcp/ours+views"]
+        print(f"issue #11 (>= 5x FCPCodebase's parser on the {rec['messages']} recorded messages): "
+              f"parse_perception as the agent calls it {r:.1f}x ({'meets' if r >= 5 else 'misses'}); "
+              f"with every number converted and every view built {rv:.1f}x ({'meets' if rv >= 5 else 'misses'})")
     print(f"(agent {agent.__file__})")
     return 0
 
