@@ -9,7 +9,8 @@ The same minimal client (in this process: connect, scene, init, beam, then zero 
     must be in sync mode, with no other agents).
 Runs alternate between the servers (``--repeat`` rounds); each figure is the best and the median;
 the ratio embedded / reference is of the best figures (goal: >= 1, issue #12). "server alone" is
-simulated seconds per CPU second of the server process (local servers only).
+simulated seconds per CPU second of the server process (local servers only). Only the timed cycles
+count: rcssserver3d takes seconds to build each robot, the embedded simulator a fraction of one.
 
     python scripts/bench_sim.py [--seconds 20] [--repeat 3] [--rcss | --server HOST:PORT] [--quick] [--json]
 """
@@ -19,6 +20,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import math
 import multiprocessing as mp
 import os
 import re
@@ -46,15 +48,13 @@ ZERO = "".join(f"({e} 0)" for e in EFFECTORS) + "(syn)"
 SETTLE = 52  # cycles of join, beam and settling before the timed cycles
 
 
-def _serve(q: mp.Queue, done: mp.Queue) -> None:
+def _serve(q: mp.Queue) -> None:
     import mjsim
 
     srv = mjsim.Server(sync=True, agent_port=0, monitor_port=0, seed=0)
     signal.signal(signal.SIGTERM, lambda *_: srv.stop())
     q.put(srv.agent_port)
-    cpu0 = time.process_time()
     srv.run()
-    done.put((time.process_time() - cpu0, srv.world.time))
 
 
 class _Client:
@@ -104,8 +104,12 @@ def _frame(text: str) -> bytes:
     return struct.pack(">I", len(d)) + d
 
 
-def drive(host: str, port: int, n_agents: int, seconds: float) -> float:
-    """Connect ``n_agents`` agents, settle, then time ``seconds`` of lockstep cycles; wall seconds."""
+def drive(host: str, port: int, n_agents: int, seconds: float, pid: int | None = None) -> tuple[float, float]:
+    """Connect ``n_agents`` agents, settle, then time ``seconds`` of lockstep cycles.
+
+    Returns (wall s, CPU s of the server process ``pid``, NaN without) of the timed cycles only:
+    building robots takes rcssserver3d seconds each, which is not what is measured here.
+    """
     # connect everybody first: in sync mode the server then waits for every scene, so
     # all robots are built in the same cycle and the lockstep below cannot deadlock
     clients = [_Client(host, port) for _ in range(n_agents)]
@@ -125,12 +129,14 @@ def drive(host: str, port: int, n_agents: int, seconds: float) -> float:
                     c.send(ZERO)
         cycles = int(seconds / 0.02)
         zero = _frame(ZERO)
+        cpu0 = _cpu_seconds(pid) if pid else math.nan
         t0 = time.perf_counter()
         for _ in range(cycles):
             for c in clients:
                 c.recv()
                 c.send_frame(zero)
-        return time.perf_counter() - t0
+        wall = time.perf_counter() - t0
+        return wall, (_cpu_seconds(pid) - cpu0) if pid else math.nan
     finally:
         for c in clients:
             c.close()
@@ -139,17 +145,16 @@ def drive(host: str, port: int, n_agents: int, seconds: float) -> float:
 def run_embedded(n_agents: int, seconds: float) -> tuple[float, float]:
     """(simulated s per wall s, simulated s per server CPU s) on a fresh embedded simulator."""
     q: mp.Queue = mp.Queue()
-    done: mp.Queue = mp.Queue()
-    proc = mp.Process(target=_serve, args=(q, done), daemon=True)
+    proc = mp.Process(target=_serve, args=(q,), daemon=True)
     proc.start()
     port = q.get(timeout=60)
     try:
-        wall = drive("127.0.0.1", port, n_agents, seconds)
+        wall, cpu = drive("127.0.0.1", port, n_agents, seconds, proc.pid)
     finally:
         proc.terminate()
-    cpu, simulated = done.get(timeout=30)
     proc.join(5)
-    return int(seconds / 0.02) * 0.02 / wall, simulated / cpu
+    simulated = int(seconds / 0.02) * 0.02
+    return simulated / wall, simulated / cpu if cpu > 0 else math.nan
 
 
 # --- the reference server ---------------------------------------------------------------------
@@ -244,18 +249,15 @@ def run_rcss_local(starter: Any, n_agents: int, seconds: float) -> tuple[float, 
     """(simulated s per wall s, simulated s per server CPU s) on a fresh local rcssserver3d."""
     srv = starter(sync=True).start()
     try:
-        pid = srv.proc.pid
-        cpu0 = _cpu_seconds(pid)
-        wall = drive(srv.host, srv.agent_port, n_agents, seconds)
-        cpu = _cpu_seconds(pid) - cpu0
+        wall, cpu = drive(srv.host, srv.agent_port, n_agents, seconds, srv.proc.pid)
     finally:
         srv.stop()
-    simulated = (int(seconds / 0.02) + SETTLE) * 0.02
-    return int(seconds / 0.02) * 0.02 / wall, simulated / cpu if cpu > 0 else float("nan")
+    simulated = int(seconds / 0.02) * 0.02
+    return simulated / wall, simulated / cpu if cpu > 0 else math.nan
 
 
 def run_remote(host: str, port: int, n_agents: int, seconds: float) -> tuple[float, float]:
-    wall = drive(host, port, n_agents, seconds)
+    wall, _ = drive(host, port, n_agents, seconds)
     time.sleep(1.0)  # let the server drop the agents before the next run
     return int(seconds / 0.02) * 0.02 / wall, float("nan")
 
