@@ -61,7 +61,7 @@ class _Client:
     """A minimal agent connection (the client shares the machine with the server)."""
 
     def __init__(self, host: str, port: int) -> None:
-        self.s = socket.create_connection((host, port), timeout=60)
+        self.s = socket.create_connection((host, port), timeout=300)  # robots build slowly under load
         self.s.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self.buf = bytearray(1 << 17)
         self.view = memoryview(self.buf)
@@ -271,6 +271,7 @@ def main(argv: list[str] | None = None) -> int:
     ref.add_argument("--rcss", action="store_true", help="start a local rcssserver3d as the reference")
     ref.add_argument("--server", metavar="HOST:PORT", help="a running server in sync mode as the reference")
     p.add_argument("--no-embedded", action="store_true", help="measure the reference only")
+    p.add_argument("--agents", default="1,4", help="team sizes to measure (4: 2 v 2)")
     p.add_argument("--quick", action="store_true", help="5 simulated s, 1 run each")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     a = p.parse_args(argv)
@@ -298,11 +299,16 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{repeat} runs of {seconds:g} simulated s each; simulated s per wall s, best / median", flush=True)
 
     results: dict[str, Any] = {}
-    for n, label in ((1, "1 agent"), (4, "2 v 2")):
+    for n in (int(x) for x in a.agents.split(",")):
+        label = "1 agent" if n == 1 else ("2 v 2" if n == 4 else f"{n} agents")
         runs: dict[str, list[tuple[float, float]]] = {k: [] for k in servers}
         for _ in range(repeat):  # alternate: load changes hit every server alike
             for k, fn in servers.items():
-                runs[k].append(fn(n, seconds))
+                try:
+                    runs[k].append(fn(n, seconds))
+                except (OSError, RuntimeError) as e:  # say so, measure the rest
+                    print(f"{label}: a run on {k} failed: {type(e).__name__}: {e}", file=sys.stderr)
+        runs = {k: v for k, v in runs.items() if v}
         row: dict[str, Any] = {}
         for k, rs in runs.items():
             w = [r[0] for r in rs]
