@@ -132,17 +132,21 @@ def main() -> None:
 
         starter, how = rcss_starter()
         servers[f"local rcssserver3d ({how})"] = local_rcss(starter)
-    for label, target in servers.items():
-        walk_on(label, target, a)
+    got = {label: walk_on(label, target, a) for label, target in servers.items()}
+    if len(got) == 2:
+        (ea, (es, eany, et)), (ra, (rs, rany, rt)) = got.items()
+        print(f"{ra} / {ea}: fastest walk without falling {rany:.3f} / {eany:.3f} m/s "
+              f"= {rany / eany if eany else float('nan'):.2f}; turn rate {rt:.1f} / {et:.1f} deg/s "
+              f"= {rt / et if et else float('nan'):.2f}")
     tt = think_time(1500)
     print(f"think time per cycle (parse + gait + solve + encode): median {statistics.median(tt):.0f} µs, "
           f"p95 {sorted(tt)[int(0.95 * len(tt))]:.0f} µs (goal <= 1000 µs median)")
 
 
-def walk_on(server: str, target: Target, a: argparse.Namespace) -> None:
-    """Forward speed and turn rate on one server."""
+def walk_on(server: str, target: Target, a: argparse.Namespace) -> tuple[float, float, float]:
+    """(speed over the distance, fastest speed without falling at any distance, turn rate) on a server."""
     print(f"forward speed over at least {a.distance:g} m ({server}, robot type 0, coupled hips):")
-    best = 0.0
+    best = best_any = 0.0
     for v in (float(s) for s in a.speeds.split(",")):
         secs = 1.2 * a.distance / v  # the robot covers a little less than commanded: walk long enough
         over = {"omni.vx_max": max(v, 0.65)}
@@ -152,9 +156,12 @@ def walk_on(server: str, target: Target, a: argparse.Namespace) -> None:
         print(f"  command {v:.2f} m/s for {secs:5.1f} s: {status:4s} {dx:7.2f} m, "
               f"heading {math.degrees(dyaw):+6.1f} deg -> {speed:.3f} m/s"
               f"{'' if enough or fell else f' (short of {a.distance:g} m: not counted)'}")
+        if not fell:
+            best_any = max(best_any, speed)
         if not fell and enough:
             best = max(best, speed)
-    print(f"forward speed reached without falling ({server}): {best:.3f} m/s (goal >= 0.5)")
+    print(f"forward speed reached without falling over {a.distance:g} m ({server}): {best:.3f} m/s "
+          f"(goal >= 0.5); fastest walk without falling {best_any:.3f} m/s")
     best_turn = 0.0
     print("turn in place for 4 s:")
     for w in (float(s) for s in a.turn_rates.split(",")):
@@ -168,6 +175,7 @@ def walk_on(server: str, target: Target, a: argparse.Namespace) -> None:
         if not fell:
             best_turn = max(best_turn, rate)
     print(f"turn rate in place ({server}): {best_turn:.1f} deg/s (goal >= 90)")
+    return best, best_any, best_turn
 
 
 if __name__ == "__main__":
