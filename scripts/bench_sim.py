@@ -317,15 +317,20 @@ def main(argv: list[str] | None = None) -> int:
         refs = [k for k in row if k != "embedded"]
         if "embedded" in row and refs:
             row["ratio"] = row["embedded"]["best"] / row[refs[0]]["best"]
+            row["cpu_ratio"] = row["embedded"]["cpu_best"] / row[refs[0]]["cpu_best"]
         results[label] = row
         if not a.json:
             parts = []
             for k, v in row.items():
-                if k == "ratio":
+                if k in ("ratio", "cpu_ratio"):
                     continue
                 cpu = "" if v["cpu_best"] != v["cpu_best"] else f", server alone {v['cpu_best']:.1f}/CPU s"
                 parts.append(f"{k} {v['best']:6.1f} / {v['median']:<6.1f}x{cpu}")
-            ratio = f";  embedded / reference {row['ratio']:.2f}" if "ratio" in row else ""
+            ratio = ""
+            if "ratio" in row:
+                ratio = f";  embedded / reference {row['ratio']:.2f}"
+                if row["cpu_ratio"] == row["cpu_ratio"]:
+                    ratio += f" (per server CPU s {row['cpu_ratio']:.2f})"
             print(f"{label:8s}: " + ";  ".join(parts) + ratio, flush=True)
     load = os.getloadavg()[0]
     if a.json:
