@@ -262,6 +262,13 @@ def run_remote(host: str, port: int, n_agents: int, seconds: float) -> tuple[flo
     return int(seconds / 0.02) * 0.02 / wall, float("nan")
 
 
+def _nulls(x: Any) -> Any:
+    """NaN (not measured) as JSON null."""
+    if isinstance(x, dict):
+        return {k: _nulls(v) for k, v in x.items()}
+    return None if isinstance(x, float) and math.isnan(x) else x
+
+
 def main(argv: list[str] | None = None) -> int:
     """Print the benchmark figures."""
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -334,8 +341,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{label:8s}: " + ";  ".join(parts) + ratio, flush=True)
     load = os.getloadavg()[0]
     if a.json:
-        print(json.dumps({"machine": machine(), "reference": note, "seconds": seconds, "repeat": repeat,
-                          "results": results}, indent=1))
+        print(json.dumps(_nulls({"machine": machine(), "reference": note, "seconds": seconds,
+                                 "repeat": repeat, "results": results}), indent=1))
     else:
         print(f"(load average now {load:.1f} on {os.cpu_count()} CPUs; goal: embedded / reference >= 1)")
     return 0
