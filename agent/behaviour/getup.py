@@ -33,6 +33,10 @@ SETTLE_RATE = 0.5  # rad/s: the trunk lies still once the gyro stays below this 
 SETTLE_CYCLES = 3
 SETTLE_MAX = 1.0  # s: start the motion after this long even if the robot still moves
 RETRY_TILT = math.radians(60.0)  # trunk tilt at the end of the motion that means it failed
+#: From the final crouch on, gyro damping on the ankle pitch (rad/s of ankle pitch velocity per
+#: rad/s of trunk pitch rate, as the walk's ``damp_pitch_ankle``): the momentum left from the push
+#: up otherwise rocks the robot heel to toe on the soft holding servo for seconds.
+CROUCH_DAMP = 0.5
 
 
 @dataclass(frozen=True, slots=True)
@@ -87,20 +91,23 @@ GETUP_BACK: tuple[KeyFrame, ...] = (
     KeyFrame(0.1, arm=(97, -8, 0, 4), leg=(-89, 0, 97, -77, 6, 0), name="push"),
     KeyFrame(0.18, arm=(34, -45, 0, 21), leg=(-56, 0, -6, -129, 33, 0), name="up"),
     KeyFrame(0.19, arm=(115, -19, 0, 49), leg=(-28, 0, 26, -65, 34, 0), name="squat"),
-    KeyFrame(0.55, hold=0.2, crouch=True, name="crouch"),
+    KeyFrame(0.8, hold=0.2, crouch=True, name="crouch"),
 )
-#: From the back for type 3 (longest legs, widest hips): the same phases, a slower jack-knife.
+#: From the back for type 3 (longest legs, widest hips): the same phases, a slower jack-knife; the
+#: last four frames re-tuned (random search over several falls, checked on mujoco 4.0 and 4.1 and
+#: on falls not searched) so that the push up no longer leaves the mass behind the heels; the crouch
+#: comes slowly (0.7 s), without a hold, to stay within the 5 s.
 GETUP_BACK_TYPE3: tuple[KeyFrame, ...] = (
     KeyFrame(0.25, arm=(-118, -20, 0, 0), name="hands back"),
     KeyFrame(0.35, arm=(-118, -20, 0, 0), leg=(0, 0, 98, 0, 0, 0), name="legs up"),
     KeyFrame(0.3, arm=(-118, -20, 0, 0), name="legs down"),
     KeyFrame(0.4, arm=(-118, -20, 0, 0), leg=(0, 0, 98, -60, 0, 0), name="sit up"),
     KeyFrame(0.56, arm=(-108, -73, 0, 0), leg=(-63, 0, 91, -96, 59, 0), name="fold"),
-    KeyFrame(0.5, arm=(20, -57, 0, 0), leg=(-80, 0, 99, -95, 68, 0), name="arms forward"),
-    KeyFrame(0.19, arm=(74, -12, 0, 19), leg=(-77, 0, 99, -63, 46, 0), name="push"),
-    KeyFrame(0.13, arm=(2, -13, 0, 33), leg=(-63, 0, 39, -95, 40, 0), name="up"),
-    KeyFrame(0.23, arm=(97, -9, 0, 0), leg=(-65, 0, 33, -50, 6, 0), name="squat"),
-    KeyFrame(0.63, hold=0.2, crouch=True, name="crouch"),
+    KeyFrame(0.44, arm=(6, -48, 0, 17), leg=(-84, 0, 92, -94, 58, 0), name="arms forward"),
+    KeyFrame(0.18, arm=(74, -32, 0, 36), leg=(-79, 0, 99, -65, 45, 0), name="push"),
+    KeyFrame(0.1, arm=(10, -1, 0, 44), leg=(-75, 0, 24, -99, 63, 0), name="up"),
+    KeyFrame(0.24, arm=(100, -21, 0, 11), leg=(-72, 0, 27, -57, 11, 0), name="squat"),
+    KeyFrame(0.7, crouch=True, name="crouch"),
 )
 # fmt: on
 
@@ -141,9 +148,11 @@ class GetUp:
 
     The motion starts from the joints' angles in the first perception and ends in the walk's
     crouch (:attr:`final`, appended if the sequence does not end with a ``crouch`` frame). From
-    that frame's hold on the servo gain drops to :data:`HOLD_GAIN`; after ``done``, :meth:`cycle`
-    keeps holding the pose. If the trunk still lies (mean accelerometer of the last 10 cycles tilted
-    over :data:`RETRY_TILT`) when the motion ends, it starts again for the side it lies on, up to ``retries`` times.
+    that frame's hold on the servo gain drops to :data:`HOLD_GAIN`, and from its start the ankle
+    pitch is gyro-damped (:data:`CROUCH_DAMP`); after ``done``, :meth:`cycle` keeps holding the pose.
+    If the trunk still lies (mean accelerometer of the last 10 cycles tilted over
+    :data:`RETRY_TILT`) when the motion ends, it starts again for the side it lies on, up to
+    ``retries`` times.
     """
 
     def __init__(self, robot_type: int, side: str, servo: Servo | None = None,
@@ -177,6 +186,7 @@ class GetUp:
             self._segments.append((f.duration, f.hold, tg))
         self.duration = sum(d + h for d, h, _ in self._segments)
         self._hold_from = self.duration - self._segments[-1][1]
+        self._damp_from = self.duration - sum(self._segments[-1][:2])  # the final crouch's start
         self._start: dict[str, float] | None = None
         self._still = 0
         self.servo.ctrl.gain = self._gain
@@ -229,7 +239,17 @@ class GetUp:
         if t >= self._hold_from - 1e-9:
             self.servo.ctrl.gain = HOLD_GAIN
         self.k += 1
-        return self.servo.commands(p.joints, t2, t1)
+        extra = _ankle_damping(p) if t >= self._damp_from - 1e-9 else None
+        return self.servo.commands(p.joints, t2, t1, extra)
+
+
+def _ankle_damping(p: Perception) -> dict[str, float] | None:
+    """Ankle pitch velocities (rad/s, server signs) opposing the trunk's pitch rate: a forward
+    rate (paper signs, -GYR.x) leans the shanks back, which is a lower lj5."""
+    if p.gyro is None or not math.isfinite(p.gyro.rad_s[0]):
+        return None
+    v = CROUCH_DAMP * p.gyro.rad_s[0]  # = -CROUCH_DAMP * (forward pitch rate)
+    return {"rlj5": v, "llj5": v}
 
 
 def _lying_on(acc: deque[tuple[float, float, float]]) -> str | None:
