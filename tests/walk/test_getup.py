@@ -24,10 +24,12 @@ from agent.perception import Perception
 from agent.protocol import beam
 
 UPRIGHT = 0.9  # world z of the torso's up axis
+# Tolerances are at least twice the worst value measured on mujoco 4.0.1 and 4.1.0 over 18 falls
+# per type and side (3 beam seeds, 3 tip angles, 2 headings): up-z ≥ 0.983 (0.9 allows 2.5x that
+# tilt); torso moved in the second after the motion ≤ 1.1 cm for most (STILL), 3.7 cm for type 1
+# from the back, 8.0 cm for type 3 (long legs: it sways, upright and decaying, for about 2 s).
 STILL = 0.03  # m the torso may move while standing (it rocks a little after the push up)
-#: types 1, 3 (long legs) and 4 (toes) rock to and fro for up to 2 s after the quick push up
-#: (upright throughout, decaying, a few cm)
-STILL_BY_TYPE = {1: 0.06, 3: 0.06, 4: 0.06}
+STILL_BY = {(1, "back"): 0.075, (3, "front"): 0.17, (3, "back"): 0.17}
 STAND = 1.0  # s standing after the motion
 LIMIT = 5.0  # s of simulated time for get-up and standing
 
@@ -56,7 +58,7 @@ def _fall(conn: Connection, p: Perception, robot_type: int, side: str) -> tuple[
     raise AssertionError("tipping the ankles did not make the robot fall")
 
 
-def _get_up(port: int, srv: mjsim.ServerHandle, robot_type: int, side: str, still: bool = True,
+def _get_up(port: int, srv: mjsim.ServerHandle, robot_type: int, side: str,
             frames: tuple[KeyFrame, ...] | None = None, attempts: int = 1) -> None:
     conn = Connection("127.0.0.1", port, sync_mode=True)
     try:
@@ -86,9 +88,8 @@ def _get_up(port: int, srv: mjsim.ServerHandle, robot_type: int, side: str, stil
               f"motion {gu.duration:.2f} s, upright and standing {total:.2f} s after the fall was detected "
               f"(up-z ≥ {worst:.3f}, moved {moved * 100:.1f} cm)")
         assert worst >= UPRIGHT, f"torso not upright while standing: up-z {worst:.3f}"
-        if still:
-            tol = STILL_BY_TYPE.get(robot_type, STILL)
-            assert moved <= tol, f"not standing still: the torso moved {moved * 100:.1f} cm"
+        tol = STILL_BY.get((robot_type, side), STILL)
+        assert moved <= tol, f"not standing still: the torso moved {moved * 100:.1f} cm"
         assert total <= LIMIT + 1e-6, f"took {total:.2f} s of simulated time"
         assert gu.final == pytest.approx(crouch_pose(robot_type))
         assert gu.attempts == attempts
@@ -117,9 +118,8 @@ def test_get_up_from_back(server: mjsim.ServerHandle, robot_type: int) -> None:
 
 
 def test_type3_gets_up_from_back(server: mjsim.ServerHandle) -> None:
-    """Type 3 has its own back get-up; it stands up but still sways (several cm) in the second
-    after the motion, so only uprightness is checked here."""
-    _get_up(server.agent_port, server, 3, "back", still=False)
+    """Type 3 has its own back get-up; it sways (several cm) in the second after the motion."""
+    _get_up(server.agent_port, server, 3, "back")
 
 
 def test_retry_after_a_failed_attempt(server: mjsim.ServerHandle) -> None:
