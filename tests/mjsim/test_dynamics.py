@@ -64,5 +64,5 @@ def test_crouch_and_sway_stay_upright_without_sliding(sync_server) -> None:
     assert end[2] > 0.3  # crouched, not fallen
     assert up[2] > 0.98
     assert np.hypot(*(end - start)[:2]) < 0.03  # both feet stayed where they were
-    assert worst_err < 3.0
+    assert worst_err < 4.0  # 1.97° on mujoco 4.0.1 and 4.1.0: twice that and some
     assert "(FRP (n lf)" in msg and "(FRP (n rf)" in msg

@@ -14,8 +14,11 @@ from agent.walkrun import WalkReport, WalkSpec, run_walk
 
 from .conftest import real_server
 
-POS_TOL = 0.02  # m
-YAW_TOL = 3.0  # deg
+# At least twice the worst error measured on mujoco 4.0.1 and 4.1.0 (seeds 0-2): 1.40 cm (turn at
+# η = 20°) and 1.95° (sideways); the independent-hip turn 2.74°.
+POS_TOL = 0.03  # m
+YAW_TOL = 4.0  # deg
+YAW_TOL_INDEPENDENT = 6.0  # deg
 
 
 def _errors(r: WalkReport) -> tuple[float, float]:
@@ -24,12 +27,12 @@ def _errors(r: WalkReport) -> tuple[float, float]:
     return math.hypot(m[0] - p[0], m[1] - p[1]), abs(math.degrees(math.remainder(m[2] - p[2], 2 * math.pi)))
 
 
-def _check_scripted(r: WalkReport, label: str) -> None:
+def _check_scripted(r: WalkReport, label: str, yaw_tol: float = YAW_TOL) -> None:
     assert not r.fell, f"{label}: fell on its {r.fall_side}"
     pos, yaw = _errors(r)
     print(f"\n{label}: planned {r.as_json()['planned']} measured {r.as_json()['measured']} "
           f"-> error {pos * 100:.2f} cm, {yaw:.2f} deg")
-    assert pos <= POS_TOL and yaw <= YAW_TOL
+    assert pos <= POS_TOL and yaw <= yaw_tol
 
 
 PLANNED = {"forward": (0.1, 0.0, 0.0), "sideways": (0.0, 0.1, 0.0), "turn": (None, None, 60.0)}
@@ -71,7 +74,7 @@ def test_independent_mode_walks(embedded: tuple[str, int, int]) -> None:
     """Each hip free. (At η = 20° this mode needs θ1 up to +5°, beyond the server's +1° stop, which
     is why the coupled solution is the default: it keeps the shared joint inside its range.)"""
     r = run_walk(WalkSpec(name="turn", mode="independent"), *embedded)
-    _check_scripted(r, "turn η=0° independent hips")
+    _check_scripted(r, "turn η=0° independent hips", YAW_TOL_INDEPENDENT)
 
 
 def test_omnidirectional_3m_forward(embedded: tuple[str, int, int]) -> None:
