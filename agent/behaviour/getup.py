@@ -93,10 +93,10 @@ GETUP_BACK: tuple[KeyFrame, ...] = (
     KeyFrame(0.19, arm=(115, -19, 0, 49), leg=(-28, 0, 26, -65, 34, 0), name="squat"),
     KeyFrame(0.8, hold=0.2, crouch=True, name="crouch"),
 )
-#: From the back for type 3 (longest legs, widest hips): the same phases, a slower jack-knife; the
-#: last four frames re-tuned (random search over several falls, checked on mujoco 4.0 and 4.1 and
-#: on falls not searched) so that the push up no longer leaves the mass behind the heels; the crouch
-#: comes slowly (0.7 s), without a hold, to stay within the 5 s.
+#: From the back for type 3 (longest legs, widest hips): the same phases, a slower jack-knife. The
+#: old last four frames left the mass behind the heels on mujoco 4.1 (it fell back after standing):
+#: re-tuned by a random search over 8 falls (tip angles, headings, seeds) on 4.1, then checked on
+#: 4.0.1 and 4.1.0 with falls not searched; the crouch comes slowly (0.7 s), without a hold (5 s).
 GETUP_BACK_TYPE3: tuple[KeyFrame, ...] = (
     KeyFrame(0.25, arm=(-118, -20, 0, 0), name="hands back"),
     KeyFrame(0.35, arm=(-118, -20, 0, 0), leg=(0, 0, 98, 0, 0, 0), name="legs up"),
