@@ -1,24 +1,17 @@
-"""rcssserver3d 0.7.3 protocol client: framing, perception parsing, commands, joint control.
+"""The NAO agent for rcssserver3d 0.7.3, in layers that import downward only:
+
+``comm`` (framing, parsing, commands, connection, monitor/trainer) → ``world`` (IMU, fall state,
+field) → ``skills`` (walk, balance, get-up; each returns an :class:`Action`) → ``runtime`` (the
+one player loop) → ``scenarios`` (ping, walk and get-up trials) → ``cli`` (``nao3d``).
 
 Public API (import from ``agent``): :func:`parse_perception`, the command encoders, the
-:class:`Connection` to the agent port, :class:`JointController`, the monitor :class:`Trainer`
-and the perception value types. ``agent`` never imports ``mjsim``.
+:class:`Connection` to the agent port, :class:`JointController`, the monitor :class:`Trainer`,
+the perception value types, :class:`World`, :class:`Action` and :class:`Player`. ``agent`` never
+imports ``mjsim``.
 """
 
-from agent.connection import CYCLE, Connection, CycleStats
-from agent.errors import (
-    AgentError,
-    ConnectError,
-    CycleTimeout,
-    FrameTooLarge,
-    HandshakeError,
-    ParseError,
-    ProtocolError,
-    ServerClosed,
-)
-from agent.joints import JointController
-from agent.model import JointSpec, effector_of, effector_specs, joint_specs
-from agent.perception import (
+from agent.comm.connection import CYCLE, Connection, CycleStats
+from agent.comm.perception import (
     PLAY_MODES,
     Accel,
     FootPressure,
@@ -31,7 +24,7 @@ from agent.perception import (
     Vision,
     VisionLine,
 )
-from agent.protocol import (
+from agent.comm.protocol import (
     DEFAULT_MAX_FRAME,
     FrameReader,
     beam,
@@ -45,13 +38,29 @@ from agent.protocol import (
     scene,
     syn,
 )
-from agent.trainer import AgentPose, MonitorParser, MonitorState, Trainer
+from agent.comm.trainer import AgentPose, MonitorParser, MonitorState, Trainer
+from agent.errors import (
+    AgentError,
+    ConnectError,
+    CycleTimeout,
+    FrameTooLarge,
+    HandshakeError,
+    ParseError,
+    ProtocolError,
+    ServerClosed,
+)
+from agent.model import JointSpec, effector_of, effector_specs, joint_specs
+from agent.runtime import Player
+from agent.skills.action import Action
+from agent.skills.joints import JointController
+from agent.world import World
 
 __all__ = [
     "CYCLE",
     "DEFAULT_MAX_FRAME",
     "PLAY_MODES",
     "Accel",
+    "Action",
     "AgentError",
     "AgentPose",
     "ConnectError",
@@ -71,6 +80,7 @@ __all__ = [
     "MonitorState",
     "ParseError",
     "Perception",
+    "Player",
     "Polar",
     "ProtocolError",
     "SeenPlayer",
@@ -78,6 +88,7 @@ __all__ = [
     "Trainer",
     "Vision",
     "VisionLine",
+    "World",
     "beam",
     "effector_of",
     "effector_specs",

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import tomllib
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -23,3 +24,10 @@ def nao_model() -> dict[str, Any]:
     """The rcssserver3d 0.7.3 NAO model (bodies, joints, robot types 0-4), parsed once."""
     with path("nao_model.json").open(encoding="utf-8") as f:
         return json.load(f)
+
+
+@cache
+def field() -> dict[str, Any]:
+    """The soccer field (``field.toml``: field, goal, ball, kick-off), parsed once."""
+    with path("field.toml").open("rb") as f:
+        return tomllib.load(f)

@@ -20,13 +20,13 @@ from gait.footsteps import (
     Geometry,
     OmniPlanner,
     Phase,
-    Pose,
     WalkPlan,
     check_command,
     paper_plan,
     paper_steps,
     plan_from_steps,
 )
+from gait.pose import Pose
 from gait.preview import PreviewController, PreviewGains, preview_gains
 from gait.walk import (
     GaitFrame,

@@ -8,10 +8,8 @@ velocity and acceleration at both ends); the height follows h(τ) = H · 64 τ³
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
-if TYPE_CHECKING:
-    from gait.footsteps import Pose
+from gait.pose import Pose
 
 
 def min_jerk(tau: float) -> float:

@@ -14,11 +14,12 @@ import statistics
 import time
 
 import mjsim
-from agent.behaviour.motion import Servo
-from agent.behaviour.walk import WalkSession
-from agent.protocol import parse_perception
+from agent.comm.protocol import parse_perception
+from agent.scenarios.walk import OmniSchedule, WalkSpec, make_generator, run_walk
 from agent.settings import load_settings
-from agent.walkrun import OmniSchedule, WalkSpec, make_generator, run_walk
+from agent.skills.motion import Servo
+from agent.skills.walk import WalkSession
+from agent.world import World
 
 
 def _walk(spec: WalkSpec, overrides: dict[str, float], max_seconds: float) -> tuple[str, float, float, bool]:
@@ -40,12 +41,14 @@ def think_time(cycles: int) -> list[float]:
     spec = WalkSpec(vx=0.3, seconds=1e9)
     gen = make_generator(spec, 0, settings)
     session = WalkSession(gen, 0, Servo(0), schedule=OmniSchedule(spec, 0.0))
+    world = World(0)
     out = []
     for k in range(cycles):
         payload = msgs[k % len(msgs)]
         t0 = time.perf_counter()
         p = parse_perception(payload)
-        session.cycle(p)
+        world.update(p)
+        session.act(world).encode()
         out.append((time.perf_counter() - t0) * 1e6)
     return out[200:]  # after the settle phase: walking cycles
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from agent.walkrun import WalkReport
+from agent.scenarios.walk import WalkReport
 
 
 def plot_walk(report: WalkReport, path: str | Path, title: str = "") -> Path:

@@ -6,16 +6,16 @@ import argparse
 import math
 import sys
 
-from agent.cli import command
-from agent.embedded import EmbeddedServer
-from agent.errors import AgentError
+from agent.cli.plot import plot_walk
+from agent.comm.embedded import EmbeddedServer
+from agent.scenarios.walk import WalkReport, WalkSpec, run_walk, trunk_pitch
 from agent.settings import load_settings
-from agent.walkrun import WalkReport, WalkSpec, run_walk, trunk_pitch
 
 EXIT_FELL = 3
 
 
-def _configure(p: argparse.ArgumentParser) -> None:
+def configure(p: argparse.ArgumentParser) -> None:
+    """The walk's arguments."""
     p.add_argument("walk", nargs="?", choices=("forward", "sideways", "turn"),
                    help="a scripted walk of the paper's section 5; omit for omnidirectional walking")
     p.add_argument("--pitch", type=float, default=None,
@@ -43,8 +43,7 @@ def _server(text: str) -> tuple[str, int]:
     return host, int(port)
 
 
-@command("walk", _configure)
-def walk(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Walk a scripted or omnidirectional walk; report displacement and rotation against the plan."""
     omni = args.walk is None
     if not omni and (args.vx or args.vy or args.omega):
@@ -71,8 +70,6 @@ def walk(args: argparse.Namespace) -> int:
                               "embedded", say)
     _summary(report, say)
     if args.plot:
-        from agent.plot import plot_walk
-
         eta = math.degrees(trunk_pitch(spec, settings))
         say(f"plot written to {plot_walk(report, args.plot, f'{what}, η = {eta:g}°, type {args.type}')}")
     if args.json:
@@ -96,5 +93,3 @@ def _summary(r: WalkReport, say: object) -> None:
     else:
         out("measured: no ground truth from the monitor stream")
 
-
-__all__ = ["AgentError", "walk"]

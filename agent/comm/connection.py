@@ -8,6 +8,10 @@ import time
 from collections import deque
 from dataclasses import dataclass
 
+from agent.comm.perception import Perception
+from agent.comm.protocol import DEFAULT_MAX_FRAME, FrameReader, encode_frame, init, parse_perception
+from agent.comm.protocol import scene as scene_cmd
+from agent.comm.protocol import syn as syn_cmd
 from agent.errors import (
     ConnectError,
     CycleTimeout,
@@ -16,10 +20,6 @@ from agent.errors import (
     ParseError,
     ServerClosed,
 )
-from agent.perception import Perception
-from agent.protocol import DEFAULT_MAX_FRAME, FrameReader, encode_frame, init, parse_perception
-from agent.protocol import scene as scene_cmd
-from agent.protocol import syn as syn_cmd
 
 log = logging.getLogger(__name__)
 

@@ -18,9 +18,7 @@ from functools import partial
 from types import MappingProxyType
 from typing import Any
 
-from agent.errors import FrameTooLarge, ParseError
-from agent.model import check_robot_type, effector_specs
-from agent.perception import (
+from agent.comm.perception import (
     Accel,
     FootPressure,
     GameState,
@@ -33,6 +31,8 @@ from agent.perception import (
     Vision,
     fast_constructor,
 )
+from agent.errors import FrameTooLarge, ParseError
+from agent.model import check_robot_type, effector_specs
 
 __all__ = [
     "DEFAULT_MAX_FRAME",

@@ -15,10 +15,10 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
-from agent.connection import FramedSocket, open_socket
+from agent.comm.connection import FramedSocket, open_socket
+from agent.comm.perception import PLAY_MODES, SExpr
+from agent.comm.protocol import DEFAULT_MAX_FRAME, parse_sexprs
 from agent.errors import ParseError, ProtocolError
-from agent.perception import PLAY_MODES, SExpr
-from agent.protocol import DEFAULT_MAX_FRAME, parse_sexprs
 
 log = logging.getLogger(__name__)
 

@@ -1,4 +1,4 @@
-"""Run a walk on a server (embedded or real) and measure it against the plan.
+"""The walk trial: run a walk on a server (embedded or real) and measure it against the plan.
 
 Ground truth comes from the monitor stream (port 3200), which rcssserver3d and mjsim both send:
 full states requested at the start and at the end of the walk give the torso's displacement and
@@ -13,16 +13,20 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from agent.behaviour.balance import Balance, BalanceGains, FallDetector
-from agent.behaviour.motion import Servo
-from agent.behaviour.walk import CycleRecord, WalkSession, relative_pose
-from agent.connection import Connection
-from agent.errors import AgentError, CycleTimeout
-from agent.perception import Perception
-from agent.protocol import beam
+from agent.comm.connection import Connection
+from agent.comm.trainer import Trainer
+from agent.errors import AgentError
+from agent.runtime import Player
+from agent.scenarios.getup import get_up
+from agent.scenarios.truth import Truth
 from agent.settings import Settings, load_settings
-from agent.trainer import MonitorState, Trainer
-from gait import Command, GaitConfig, WalkGenerator, paper_plan, resolve
+from agent.skills.action import Action
+from agent.skills.balance import Balance, BalanceGains
+from agent.skills.motion import Servo
+from agent.skills.walk import CycleRecord, WalkSession
+from agent.world import World
+from agent.world.field import field as field_geometry
+from gait import Command, GaitConfig, Pose, WalkGenerator, paper_plan, resolve
 from gait.footsteps import command_norm
 
 BEAM_WAIT_CYCLES = 25  # the robot drops a few cm after the beam and lands (fixtures: rx 7)
@@ -143,46 +147,6 @@ class OmniSchedule:
         return self.stopped and gen.standing
 
 
-class Truth:
-    """Full states of the monitor stream, read without blocking the agent's cycle."""
-
-    def __init__(self, trainer: Trainer, side: str, unum: int) -> None:
-        self.trainer, self.side, self.unum = trainer, side, unum
-        self.latest: MonitorState | None = None
-        self._want = False
-        self.full: MonitorState | None = None
-
-    @property
-    def pending(self) -> bool:
-        """A full state was requested and has not arrived yet."""
-        return self._want
-
-    def request(self) -> None:
-        self.full = None
-        self._want = True
-        self.trainer.request_full_state()
-
-    def poll(self) -> None:
-        while True:
-            try:
-                s = self.trainer.receive(timeout=0.002)
-            except CycleTimeout:
-                return
-            self.latest = s
-            if self._want and s.full:
-                self.full, self._want = s, False
-
-    def pose(self) -> tuple[float, float, float] | None:
-        """(x, y, heading) of our torso in the last requested full state."""
-        if self.full is None:
-            return None
-        a = self.full.agent(self.side, self.unum)
-        if a is None:
-            return None
-        x, y, _ = a.position
-        return x, y, math.radians(a.heading_deg)
-
-
 def run_walk(spec: WalkSpec, host: str, port: int, monitor_port: int, robot_type: int = 0,
              settings: Settings | None = None, server_label: str | None = None,
              progress: Callable[[str], None] | None = None, max_seconds: float = 120.0,
@@ -199,9 +163,10 @@ def run_walk(spec: WalkSpec, host: str, port: int, monitor_port: int, robot_type
     ctl = settings.section("control")
     servo = Servo(robot_type, float(ctl["p_gain"]), bool(ctl["feed_forward"]), bool(ctl["scale_legs"]))
     gains = BalanceGains.from_settings(settings.section("balance"))
-    session = WalkSession(gen, robot_type, servo, Balance(gains), FallDetector(gains.fall_angle), sched)
+    session = WalkSession(gen, robot_type, servo, Balance(gains), sched)
+    world = World(robot_type, gains.fall_angle)
     if sched is not None:
-        sched.heading = lambda: session.mean_yaw
+        sched.heading = lambda: world.imu.mean_yaw_before
     srv = settings.section("server")
     rob = settings.section("robot")
     trainer = Trainer(host, monitor_port, timeout=float(srv["connect_timeout"]),
@@ -210,38 +175,40 @@ def run_walk(spec: WalkSpec, host: str, port: int, monitor_port: int, robot_type
                       retries=int(srv["connect_retries"]), retry_delay=0.25)
     label = server_label or f"{host}:{port}"
     try:
-        conn.connect()
-        p = conn.handshake(robot_type, int(rob["unum"]), str(rob["team"]))
+        player = Player(conn, world)
+        p = player.join(robot_type, int(rob["unum"]), str(rob["team"]))
         side = (p.game_state.side if p.game_state else None) or "left"
         unum = (p.game_state.unum if p.game_state else None) or int(rob["unum"])
         truth = Truth(trainer, side, unum)
+        player.observers.append(lambda _p: truth.poll())
         # crouch into the gait's start pose first: the server beams the torso to z = 0.4 with the
         # legs as they are, and straight legs of types 1 and 3 would reach below the ground
         t0 = p.time or 0.0
         pose = session.crouch_targets()
-        for _ in range(PREPOSE_CYCLES):
-            truth.poll()
-            p = conn.step(session.servo.commands(p.joints, pose, pose))
+
+        def crouch(w: World) -> Action:
+            return session.servo.action(w.p.joints, pose, pose)
+
+        player.run(crouch, PREPOSE_CYCLES)
         bx, by, ba, play_on = start_position(spec, rob)
-        p = conn.step(beam(bx, by, math.degrees(ba)), session.servo.commands(p.joints, pose, pose))
-        for _ in range(BEAM_WAIT_CYCLES):
-            truth.poll()
-            p = conn.step(session.servo.commands(p.joints, pose, pose))
+        player.step(Action(crouch(world).joints, beam=(bx, by, math.degrees(ba))))
+        player.run(crouch, BEAM_WAIT_CYCLES)
         if play_on:  # a walk longer than the own half: the referee would pull it back before kick-off
             trainer.play_mode("PlayOn")
         say(f"connected to {label} as {side} #{unum}, robot type {robot_type}; beamed to ({bx:.1f}, {by:.1f})"
             f"{', play mode PlayOn' if play_on else ''}; settling")
-        start_pose = end_pose = None
+        start_pose: tuple[float, float, float] | None = None
+        end_pose: tuple[float, float, float] | None = None
         steps_seen = 0
         last_support = "double"
-        max_cycles = int(max_seconds / 0.02)
-        for _ in range(max_cycles):
-            truth.poll()
+
+        def walk(w: World) -> Action | None:
+            nonlocal start_pose, steps_seen, last_support
             if session.walk_started_at is not None and start_pose is None:
                 if truth.full is None and not truth.pending:
                     truth.request()
                 start_pose = truth.pose()
-            cmds = session.cycle(p)
+            action = session.act(w)
             rec = session.records[-1] if session.records else None
             if rec is not None and session.phase == "walk":
                 sup = session.support
@@ -249,31 +216,40 @@ def run_walk(spec: WalkSpec, host: str, port: int, monitor_port: int, robot_type
                     steps_seen += 1
                     say(f"step {steps_seen}: {sup} foot stance at t = {rec.t:.2f} s")
                 last_support = sup
-            if session.done:
-                break
-            p = conn.step(cmds)
+            return None if session.done else action
+
+        player.run(walk, int(max_seconds / 0.02))
         fell = session.phase == "fallen"
         got_up: bool | None = None
+        fall_side = world.fall.side if fell else None
         if fell:
-            say(f"fell on its {session.fall.side} at t = {0.02 * session.k:.2f} s")
+            say(f"fell on its {fall_side} at t = {0.02 * session.k:.2f} s")
             if getup:
-                got_up, p = _get_up(conn, p, robot_type, session.fall.side or "front", truth, say)
+                got_up = get_up(player, robot_type, fall_side or "front",
+                                float(settings["gait.leg_bend"]), say)
         if not fell:
             truth.request()
             for _ in range(50):
-                p = conn.step(session.servo.ctrl.commands({}, {}))
-                truth.poll()
+                player.step(Action())
                 if truth.full is not None:
                     break
             end_pose = truth.pose()
-        measured = relative_pose(start_pose, end_pose) if start_pose and end_pose else None
-        seconds = (p.time or t0) - t0
+        measured = None
+        if start_pose and end_pose:
+            d = Pose(*start_pose).relative(Pose(*end_pose))
+            measured = (d.x, d.y, d.yaw)
+        seconds = (player.perception.time or t0) - t0
         walk_s = 0.02 * ((session.gait_ended_at or session.k) - (session.walk_started_at or 0))
         return WalkReport(session.planned_displacement(), measured, fell, seconds, label,
-                          session.fall.side, walk_s, tuple(session.records), got_up)
+                          fall_side, walk_s, tuple(session.records), got_up)
     finally:
         conn.close()
         trainer.close()
+
+
+START_MARGIN = 2.0  # m: long walks start this far in front of the own goal line
+CENTRE_MARGIN = 2.0  # m: and must end this far short of the centre line before kick-off
+START_LANE_Y = -4.0  # m: off the ball's line
 
 
 def start_position(spec: WalkSpec, robot: Any) -> tuple[float, float, float, bool]:
@@ -290,34 +266,8 @@ def start_position(spec: WalkSpec, robot: Any) -> tuple[float, float, float, boo
     reach = math.hypot(spec.vx, spec.vy) * spec.seconds
     if reach <= 1.0:
         return x, y, a, False
-    return -13.0, -4.0, 0.0, reach > 11.0
-
-
-GETUP_SETTLE_CYCLES = 50  # stand still this long after the motion before judging it
-GETUP_RETRIES = 3  # a get-up from the front can end on the back: retry for the side it lies on
-GETUP_MAX_SECONDS = 40.0  # the motions, their waits to lie still and the retries
-
-
-def _get_up(conn: Connection, p: Perception, robot_type: int, side: str, truth: Truth,
-            say: Callable[[str], None]) -> tuple[bool, Perception]:
-    """Play the get-up for ``side``, then hold the crouch; upright at the end → True."""
-    from agent.behaviour.getup import GetUp
-
-    motion = GetUp(robot_type, side, retries=GETUP_RETRIES)
-    say(f"getting up from the {side} ({motion.duration:.1f} s motion)")
-    detector = FallDetector(math.radians(50.0))
-    for _ in range(int(GETUP_MAX_SECONDS / 0.02)):  # the motion waits for the robot to lie still
-        truth.poll()
-        p = conn.step(motion.cycle(p))
-        if motion.done:
-            break
-    for _ in range(GETUP_SETTLE_CYCLES):
-        truth.poll()
-        p = conn.step(motion.cycle(p))
-        detector.update(p)
-    ok = not detector.fallen
-    say("standing again" if ok else f"get-up failed: still lying on its {detector.side}")
-    return ok, p
+    half = field_geometry().half_length
+    return -half + START_MARGIN, START_LANE_Y, 0.0, reach > half - START_MARGIN - CENTRE_MARGIN
 
 
 __all__ = ["AgentError", "WalkReport", "WalkSpec", "make_generator", "run_walk"]

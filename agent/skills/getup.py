@@ -5,7 +5,7 @@ mirrored) reached in ``duration`` seconds by smooth (cosine) interpolation from 
 then held for ``hold`` seconds. :class:`GetUp` waits until the fallen robot lies still, plays the
 sequence for the side (:func:`sequence`: :data:`GETUP_FRONT`, :data:`GETUP_BACK`) from the
 joints' angles of then, and ends in the walk's standing crouch (:func:`crouch_pose`), so that a
-:class:`~agent.behaviour.walk.WalkSession` can start from it.
+:class:`~agent.skills.walk.WalkSession` can start from it.
 
 Both motions lean on the hip yaw-pitch joints (lj1 near -90°): with the legs opened like a frog's
 the trunk can lean over the feet although the hip pitch stops at 100°. The key frames were
@@ -17,12 +17,13 @@ the squat is a little dynamic). They rely on there being no self-collision (as i
 from __future__ import annotations
 
 import math
-from collections import deque
 from dataclasses import dataclass
 
-from agent.behaviour.motion import CYCLE, Servo, smooth_step
 from agent.model import joint_specs
-from agent.perception import Perception
+from agent.skills.action import Action
+from agent.skills.motion import CYCLE, Servo, smooth_step
+from agent.world import World
+from naohip import LegModel, paper_to_server, solve_independent
 
 #: Mirror signs right → left: the y- and z-axis joints change sign, the x-axis joints (and lj1) not.
 ARM_MIRROR = (1.0, -1.0, -1.0, -1.0)
@@ -116,18 +117,12 @@ def sequence(side: str, robot_type: int = 0) -> tuple[KeyFrame, ...]:
     return TYPE_SEQUENCES.get((side, robot_type), SEQUENCES[side])
 
 
-def crouch_pose(robot_type: int = 0, leg_bend: float | None = None) -> dict[str, float]:
+def crouch_pose(robot_type: int, leg_bend: float) -> dict[str, float]:
     """The walk's standing crouch (server targets, radians): feet flat under the hips, upright.
 
-    ``leg_bend`` (m) is how far the trunk is lowered below straight legs; None takes the gait
-    setting of ``robot_type`` (the same as :meth:`WalkSession.crouch_targets`).
+    ``leg_bend`` (m) is how far the trunk is lowered below straight legs (the gait's
+    ``leg_bend`` of ``robot_type``, as in :meth:`WalkSession.crouch_targets`).
     """
-    from naohip import LegModel, paper_to_server, solve_independent
-
-    if leg_bend is None:
-        from agent.settings import load_settings
-
-        leg_bend = float(load_settings(robot_type).section("gait")["leg_bend"])
     m = LegModel.preset(f"rcss{robot_type}")
     z = -(float(m.sole_height) - leg_bend)
     sol = solve_independent(m, (-m.Kx, -m.Hy, z), (-m.Kx, m.Hy, z), 0.0, 0.0, 0.0)
@@ -147,18 +142,19 @@ class GetUp:
     """
 
     def __init__(self, robot_type: int, side: str, servo: Servo | None = None,
-                 frames: tuple[KeyFrame, ...] | None = None, retries: int = 1) -> None:
+                 frames: tuple[KeyFrame, ...] | None = None, retries: int = 1, *,
+                 leg_bend: float) -> None:
         """``servo`` defaults to one of gain :data:`GETUP_GAIN` (its gain is changed while holding);
-        ``frames`` replaces the sequence of :func:`sequence` (for the first attempt)."""
+        ``frames`` replaces the sequence of :func:`sequence` (for the first attempt); ``leg_bend``
+        is the gait's (m), for the final crouch (:func:`crouch_pose`)."""
         seq = sequence(side, robot_type)  # (checks the side)
         self.robot_type = robot_type
         self.servo = servo or Servo(robot_type, GETUP_GAIN)
         self._gain = self.servo.ctrl.gain
-        self.final = crouch_pose(robot_type)
+        self.final = crouch_pose(robot_type, leg_bend)
         self.retries = retries
         self.attempts = 0
         self.settle_cycles = 0  # cycles spent waiting for the robot to lie still (all attempts)
-        self._acc: deque[tuple[float, float, float]] = deque(maxlen=10)  # last ACC readings
         self._begin(side, seq if frames is None else frames)
 
     def _begin(self, side: str, seq: tuple[KeyFrame, ...]) -> None:
@@ -202,17 +198,16 @@ class GetUp:
             prev = tg
         return dict(self.final)
 
-    def cycle(self, p: Perception) -> str:
-        """Hinge commands for this cycle (targets two cycles ahead, see :class:`Servo`).
+    def act(self, world: World) -> Action:
+        """Joint velocities for this cycle (targets two cycles ahead, see :class:`Servo`).
 
         Until the robot lies still (gyro, at most :data:`SETTLE_MAX`) the joints go to the zero
         pose (arms forward, legs straight); then the key frames start from the angles of then.
         """
-        if p.accel is not None:
-            self._acc.append(p.accel.vector)
+        p = world.p
         if self._start is not None and (self.k + 1) * CYCLE >= self.duration - 1e-9 \
                 and self.attempts <= self.retries:
-            lying = _lying_on(self._acc)
+            lying = world.imu.lying_on(RETRY_TILT)  # mean of the last 10 ACC readings
             if lying is not None:
                 self._begin(lying, sequence(lying, self.robot_type))
         if self._start is None:
@@ -221,7 +216,7 @@ class GetUp:
             if self._still < SETTLE_CYCLES and self.settle_cycles * CYCLE < SETTLE_MAX * self.attempts:
                 self.settle_cycles += 1
                 zero = {n: 0.0 for n in self.final}
-                return self.servo.commands(p.joints, zero, zero)
+                return self.servo.action(p.joints, zero, zero)
             self._start = {n: p.joints.get(n, 0.0) for n in self.final}
             self.servo.reset()
         t = self.k * CYCLE
@@ -229,15 +224,4 @@ class GetUp:
         if t >= self._hold_from - 1e-9:
             self.servo.ctrl.gain = HOLD_GAIN
         self.k += 1
-        return self.servo.commands(p.joints, t2, t1)
-
-
-def _lying_on(acc: deque[tuple[float, float, float]]) -> str | None:
-    """'front' or 'back' if the mean of the last ACC readings tilts more than RETRY_TILT."""
-    if not acc:
-        return None
-    ax, ay, az = (sum(v[i] for v in acc) / len(acc) for i in range(3))
-    g = math.sqrt(ax * ax + ay * ay + az * az)
-    if not math.isfinite(g) or g < 1.0 or az / g > math.cos(RETRY_TILT):
-        return None
-    return "front" if ay < 0 else "back"  # lying on the front turns the forward axis (+y) down
+        return self.servo.action(p.joints, t2, t1)

@@ -7,7 +7,7 @@ import math
 from collections.abc import Mapping
 
 from agent.model import JointSpec, joint_specs
-from agent.protocol import hinge
+from agent.skills.action import Action
 
 log = logging.getLogger(__name__)
 
@@ -69,15 +69,15 @@ class JointController:
             out[spec.effector] = spec.clip_speed(v)
         return out
 
-    def commands(
+    def action(
         self,
         targets: Mapping[str, float],
         angles: Mapping[str, float],
         gains: Mapping[str, float] | None = None,
-    ) -> str:
-        """The hinge commands for :meth:`velocities` as one string, ready for ``Connection.send``."""
-        return "".join(hinge(e, v) for e, v in self.velocities(targets, angles, gains).items())
+    ) -> Action:
+        """:meth:`velocities` as an :class:`Action`."""
+        return Action(self.velocities(targets, angles, gains))
 
-    def hold_all(self) -> str:
+    def hold_all(self) -> Action:
         """Zero velocity for every joint (velocities persist on the server until replaced)."""
-        return "".join(hinge(s.effector, 0.0) for s in self.specs.values())
+        return Action({s.effector: 0.0 for s in self.specs.values()})

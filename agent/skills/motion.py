@@ -5,7 +5,7 @@ perception N+2 reports (fixtures, measurements/latency_*.json). So the command f
 must bring the joint from where it *will be* after the already-sent command to the target two
 cycles ahead: a P law on the predicted error plus the target's own velocity (feed-forward),
 v = g (T − q̂) + (1 − gΔ)(T − T⁻)/Δ, with q̂ = q + v_sent Δ; at g = 1/Δ this is dead-beat.
-Limits, max speeds and the NaN guard are those of :mod:`agent.joints`.
+Limits, max speeds and the NaN guard are those of :mod:`agent.skills.joints`.
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ import logging
 import math
 from collections.abc import Mapping
 
-from agent.joints import JointController
-from agent.protocol import hinge
+from agent.skills.action import Action
+from agent.skills.joints import JointController
 
 CYCLE = 0.02
 log = logging.getLogger(__name__)
@@ -31,7 +31,7 @@ LEGS = ("rlj", "llj")  # perceptor prefixes of the two legs' joints
 
 
 class Servo:
-    """Target angles two cycles ahead → hinge commands; remembers the velocity already sent.
+    """Target angles two cycles ahead → joint velocities; remembers the velocity already sent.
 
     A velocity beyond a joint's max speed is clipped joint by joint, or, with ``scale_legs``, the
     whole leg is slowed by the same factor so that its joint-space direction (and so the foot's
@@ -51,10 +51,10 @@ class Servo:
         """Forget the last command (e.g. after a stop or a fall)."""
         self._sent.clear()
 
-    def commands(self, angles: Mapping[str, float], target: Mapping[str, float],
-                 target_before: Mapping[str, float] | None = None,
-                 extra: Mapping[str, float] | None = None) -> str:
-        """Commands driving each joint to ``target`` (at N+2; ``target_before`` at N+1).
+    def action(self, angles: Mapping[str, float], target: Mapping[str, float],
+               target_before: Mapping[str, float] | None = None,
+               extra: Mapping[str, float] | None = None) -> Action:
+        """Joint velocities driving each joint to ``target`` (at N+2; ``target_before`` at N+1).
 
         ``extra`` adds velocities (rad/s) by perceptor name, e.g. balance damping."""
         g = self.ctrl.gain
@@ -84,12 +84,12 @@ class Servo:
                     for n in leg:
                         if n in wanted:
                             wanted[n] /= over
-        out = []
+        out: dict[str, float] = {}
         sent: dict[str, float] = {}
         for name, v in wanted.items():
             spec = specs[name]
             v = spec.clip_speed(v)
             sent[name] = v
-            out.append(hinge(spec.effector, v))
+            out[spec.effector] = v
         self._sent = sent
-        return "".join(out)
+        return Action(out)

@@ -1,22 +1,22 @@
-"""A walk on the robot: settle into the gait's start pose, walk, stand; one call per cycle.
+"""The walk skill: settle into the gait's start pose, walk, stand; one :class:`Action` per cycle.
 
-Data path per cycle: perception → :mod:`gait` frame (two cycles ahead, see :mod:`.motion`) →
-:mod:`naohip` joint angles (paper convention) → balance corrections → rcssserver3d joint targets →
-latency-compensated P law → hinge commands.
+Data path per cycle: world (perception, IMU, fall state) → :mod:`gait` frame (two cycles ahead,
+see :mod:`.motion`) → :mod:`naohip` joint angles (paper convention) → balance corrections →
+rcssserver3d joint targets → latency-compensated P law → joint velocities.
 """
 
 from __future__ import annotations
 
-import math
 from collections import deque
 from dataclasses import dataclass
 from typing import Protocol
 
-from agent.behaviour.balance import Balance, FallDetector
-from agent.behaviour.motion import Servo, smooth_step
 from agent.model import joint_specs
-from agent.perception import Perception
-from gait import GaitFrame, WalkGenerator
+from agent.skills.action import NOTHING, Action
+from agent.skills.balance import Balance
+from agent.skills.motion import Servo, smooth_step
+from agent.world import World
+from gait import GaitFrame, Pose, WalkGenerator
 from naohip import paper_to_server, solve_independent
 
 SETTLE_CYCLES = 50  # ramp from the current pose into the gait's start pose (1 s)
@@ -50,17 +50,19 @@ class Schedule(Protocol):
 
 
 class WalkSession:
-    """Drives one robot through a walk of a :class:`gait.WalkGenerator`, cycle by cycle."""
+    """Drives one robot through a walk of a :class:`gait.WalkGenerator`, cycle by cycle.
+
+    The request is the generator (a scripted plan, or omnidirectional commands set by the
+    ``schedule`` before every gait step); :meth:`act` reads the world and returns the cycle's
+    :class:`Action`. The walk ends (``phase`` "fallen") as soon as the world reports a fall."""
 
     def __init__(self, gen: WalkGenerator, robot_type: int = 0, servo: Servo | None = None,
-                 balance: Balance | None = None, fall: FallDetector | None = None,
-                 schedule: Schedule | None = None) -> None:
+                 balance: Balance | None = None, schedule: Schedule | None = None) -> None:
         self.gen = gen
         self.schedule = schedule  # called before every gait step (omnidirectional commands)
         self.robot_type = robot_type
         self.servo = servo or Servo(robot_type)
         self.balance = balance
-        self.fall = fall or FallDetector(math.radians(50.0))
         self.joints = tuple(joint_specs(robot_type))
         self.phase = "settle"
         self.k = 0
@@ -71,8 +73,6 @@ class WalkSession:
         self._first_targets = self._targets(self._first)
         self._last: tuple[dict[str, float], GaitFrame | None] = (self._first_targets, self._first)
         self._end = 0
-        self.yaw = 0.0  # torso yaw integrated from the gyro since the walk began (rad)
-        self._yaws: deque[float] = deque(maxlen=24)  # two steps: the yaw swings within each step
         self.walk_started_at: int | None = None
         self.gait_ended_at: int | None = None
 
@@ -123,11 +123,6 @@ class WalkSession:
         f = self._queue[0][1] if self._queue else None
         return f.support if f is not None else "double"
 
-    @property
-    def mean_yaw(self) -> float:
-        """Gyro yaw averaged over the last two steps (0.48 s), free of the per-step swing."""
-        return sum(self._yaws) / len(self._yaws) if self._yaws else self.yaw
-
     def _gait_over(self) -> bool:
         return self.gen.done if self.schedule is None else self.schedule.finished(self.gen)
 
@@ -137,16 +132,15 @@ class WalkSession:
     def done(self) -> bool:
         return self.phase in ("done", "fallen")
 
-    def cycle(self, p: Perception) -> str:
-        """Hinge commands for this cycle."""
+    def act(self, world: World) -> Action:
+        """Joint velocities for this cycle (nothing once fallen)."""
+        p = world.p
         if self._start_pose is None:
             self._start_pose = dict(p.joints)
-        if self.fall.update(p):
+        if world.fall.fallen:
             self.phase = "fallen"
             self.servo.reset()
-            return ""
-        if self.balance is not None:
-            self.balance.observe(p)
+            return NOTHING
         while len(self._queue) < 2:
             self._queue.append(self._next())
         t1, (t2, f2) = self._queue[0][0], self._queue[1]
@@ -154,19 +148,17 @@ class WalkSession:
         if walking and self.walk_started_at is None:
             self.walk_started_at = self.k
             self.phase = "walk"
+            world.imu.zero_heading(p)  # the walk's heading is 0 from here on
             if self.balance is not None:
-                self.balance.reference(p)
-        if walking and p.gyro is not None:
-            self.yaw += p.gyro.rad_s[2] * 0.02
-            self._yaws.append(self.yaw)
+                self.balance.reference(world)
         target = t2
         extra = None
         if self.balance is not None and walking and f2 is not None:
-            dr, dl = self.balance.corrections(p, f2.support)
+            dr, dl = self.balance.corrections(world, f2.support)
             target = self._targets(f2, dr, dl)
-            vr, vl = self.balance.damping(p, f2.support)
+            vr, vl = self.balance.damping(world, f2.support)
             extra = paper_to_server(vr, vl, self.robot_type)
-        cmds = self.servo.commands(p.joints, target, t1, extra)
+        action = self.servo.action(p.joints, target, t1, extra)
         if walking and self._gait_over() and self.phase == "walk":
             self.phase = "stand"
             self.gait_ended_at = self.k
@@ -178,10 +170,10 @@ class WalkSession:
         if f is not None:
             self.records.append(CycleRecord(
                 self.k * 0.02, self.phase, f.com, f.zmp, f.zmp_ref, f.right_foot[2], f.left_foot[2],
-                f.right[0], f.trunk_yaw, f.trunk, self.yaw))
+                f.right[0], f.trunk_yaw, f.trunk, world.imu.yaw if walking else 0.0))
         self._queue.popleft()
         self.k += 1
-        return cmds
+        return action
 
     # ---------------------------------------------------------------- plan
 
@@ -189,16 +181,5 @@ class WalkSession:
         """(dx, dy, dyaw) of the trunk from the gait's first to its last frame, in the start frame."""
         x0, y0, _, a0 = self._first.trunk
         x1, y1, _, a1 = self._last[1].trunk if self._last[1] is not None else self._first.trunk
-        return _relative(x0, y0, a0, x1, y1, a1)
-
-
-def _relative(x0: float, y0: float, a0: float, x1: float, y1: float, a1: float) -> tuple[float, float, float]:
-    c, s = math.cos(a0), math.sin(a0)
-    dx, dy = x1 - x0, y1 - y0
-    return c * dx + s * dy, -s * dx + c * dy, math.remainder(a1 - a0, 2 * math.pi)
-
-
-def relative_pose(start: tuple[float, float, float], end: tuple[float, float, float]) -> tuple[float, float, float]:
-    """(dx, dy, dyaw) of ``end`` = (x, y, yaw) in the frame of ``start``."""
-    return _relative(*start, *end)
-
+        d = Pose(x0, y0, a0).relative(Pose(x1, y1, a1))
+        return d.x, d.y, d.yaw

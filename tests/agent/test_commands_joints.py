@@ -9,9 +9,7 @@ from pathlib import Path
 import pytest
 
 import config
-from agent.joints import JointController
-from agent.model import effector_of, joint_specs
-from agent.protocol import (
+from agent.comm.protocol import (
     beam,
     encode_frame,
     hinge,
@@ -22,6 +20,8 @@ from agent.protocol import (
     scene,
     syn,
 )
+from agent.model import effector_of, joint_specs
+from agent.skills.joints import JointController
 
 
 def test_frame_encoding_big_endian() -> None:
@@ -107,9 +107,9 @@ def test_p_law_limits_and_speed() -> None:
     assert v == {"rle5": 6.1395, "rle4": -6.13955}  # the model's max speeds
     v = jc.velocities({"hj1": 0.1}, {"hj1": 0.0}, gains={"hj1": 10.0})
     assert v["he1"] == pytest.approx(1.0)
-    text = jc.commands({"hj2": 0.0}, {"hj2": 0.5})
+    text = jc.action({"hj2": 0.0}, {"hj2": 0.5}).encode()
     assert parse_sexprs(text) == [("he2", "-1")]
-    assert len(parse_sexprs(jc.hold_all())) == 22
+    assert len(parse_sexprs(jc.hold_all().encode())) == 22
 
 
 @pytest.mark.parametrize("bad", [math.nan, math.inf, None])
@@ -120,7 +120,7 @@ def test_nan_guard_holds_and_logs(bad: object, caplog: pytest.LogCaptureFixture)
         w = jc.velocities({"rlj1": 0.1}, {"rlj1": math.nan})
     assert v["rle1"] == 0.0 and w["rle1"] == 0.0 and v["rle2"] == pytest.approx(0.5)
     assert jc.held == 2 and "holding rlj1" in caplog.text
-    assert "nan" not in jc.commands({"rlj1": bad}, {"rlj1": 0.0})  # type: ignore[dict-item]
+    assert "nan" not in jc.action({"rlj1": bad}, {"rlj1": 0.0}).encode()  # type: ignore[dict-item]
 
 
 def test_controller_rejects_bad_gain_and_joint() -> None:

@@ -13,9 +13,9 @@ import pytest
 from agent_loopback import LoopbackServer, Peer, frame, load_tsv
 
 from agent.cli import main
-from agent.connection import Connection
+from agent.comm.connection import Connection
+from agent.comm.protocol import parse_sexprs
 from agent.errors import ConnectError, CycleTimeout, FrameTooLarge, HandshakeError, ServerClosed
-from agent.protocol import parse_sexprs
 
 GS0 = b"(GS (sl 0) (sr 0) (t 0.00) (pm BeforeKickOff))"
 

@@ -8,9 +8,9 @@ import struct
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from agent.comm.perception import Perception
+from agent.comm.protocol import _VALID, FrameReader, _fast, _general, parse_perception, parse_sexprs
 from agent.errors import FrameTooLarge, ParseError
-from agent.perception import Perception
-from agent.protocol import _VALID, FrameReader, _fast, _general, parse_perception, parse_sexprs
 
 SAMPLES = [
     b"(time (now 0.88))(GS (sl 0) (sr 0) (t 0.00) (pm BeforeKickOff))(GYR (n torso) (rt 0.00 -0.00"

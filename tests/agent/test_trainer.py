@@ -9,9 +9,9 @@ from pathlib import Path
 import pytest
 from agent_loopback import LoopbackServer, Peer, frame, load_tsv
 
+from agent.comm.protocol import parse_sexprs
+from agent.comm.trainer import MonitorParser, Trainer
 from agent.errors import ParseError, ProtocolError
-from agent.protocol import parse_sexprs
-from agent.trainer import MonitorParser, Trainer
 
 
 @pytest.fixture(scope="module")

@@ -15,13 +15,14 @@ from collections.abc import Iterator
 import pytest
 
 import mjsim
-from agent.behaviour.balance import FallDetector
-from agent.behaviour.getup import GetUp, KeyFrame, crouch_pose, sequence
-from agent.behaviour.motion import CYCLE, Servo
-from agent.connection import Connection
+from agent.comm.connection import Connection
 from agent.model import joint_specs
-from agent.perception import Perception
-from agent.protocol import beam
+from agent.runtime import Player
+from agent.settings import load_settings
+from agent.skills.action import Action
+from agent.skills.getup import GetUp, KeyFrame, crouch_pose, sequence
+from agent.skills.motion import CYCLE, Servo
+from agent.world import World
 
 UPRIGHT = 0.9  # world z of the torso's up axis
 STILL = 0.03  # m the torso may move while standing (it rocks a little after the push up)
@@ -36,52 +37,55 @@ def _up_z(srv: mjsim.ServerHandle) -> float:
     return srv.snapshot().robots[0].torso_rot[2][2]
 
 
-def _fall(conn: Connection, p: Perception, robot_type: int, side: str) -> tuple[Perception, FallDetector]:
+def _leg_bend(robot_type: int) -> float:
+    return float(load_settings(robot_type)["gait.leg_bend"])
+
+
+def _fall(player: Player, robot_type: int, side: str) -> None:
     """Crouch, beam, tip over on ``side`` by driving the ankle pitch joints until the fall
     detector reports the fall (the robot is still falling then, as after a fall while walking)."""
     servo = Servo(robot_type)
-    pose = crouch_pose(robot_type)
-    for _ in range(40):
-        p = conn.step(servo.commands(p.joints, pose, pose))
-    p = conn.step(beam(-1.0, 0.0, 0.0), servo.commands(p.joints, pose, pose))
-    for _ in range(25):
-        p = conn.step(servo.commands(p.joints, pose, pose))
+    pose = crouch_pose(robot_type, _leg_bend(robot_type))
+
+    def hold(w: World) -> Action:
+        return servo.action(w.p.joints, pose, pose)
+
+    player.run(hold, 40)
+    player.step(Action(hold(player.world).joints, beam=(-1.0, 0.0, 0.0)))
+    player.run(hold, 25)
     tip = dict(pose)
     tip["rlj5"] = tip["llj5"] = math.radians(75.0 if side == "front" else -45.0)
-    fall = FallDetector(math.radians(50.0))
-    for _ in range(100):
-        if fall.update(p):
-            return p, fall
-        p = conn.step(servo.commands(p.joints, tip, tip))
-    raise AssertionError("tipping the ankles did not make the robot fall")
+    player.run(lambda w: None if w.fall.fallen else servo.action(w.p.joints, tip, tip), 100)
+    if not player.world.fall.fallen:
+        raise AssertionError("tipping the ankles did not make the robot fall")
 
 
 def _get_up(port: int, srv: mjsim.ServerHandle, robot_type: int, side: str, still: bool = True,
             frames: tuple[KeyFrame, ...] | None = None, attempts: int = 1) -> None:
     conn = Connection("127.0.0.1", port, sync_mode=True)
     try:
-        conn.connect()
-        p = conn.handshake(robot_type, 1, "getup")
-        p, fall = _fall(conn, p, robot_type, side)
+        player = Player(conn, World(robot_type))
+        player.join(robot_type, 1, "getup")
+        _fall(player, robot_type, side)
+        fall = player.world.fall
         assert fall.side == side, f"tipping over left the robot on its {fall.side}, not its {side}"
         assert _up_z(srv) < 0.7, "the robot does not fall"
-        gu = GetUp(robot_type, side, frames=frames)
-        t0 = p.time or 0.0
+        gu = GetUp(robot_type, side, frames=frames, leg_bend=_leg_bend(robot_type))
+        t0 = player.perception.time or 0.0
         cycles = 0
         while not gu.done:
-            p = conn.step(gu.cycle(p))
-            fall.update(p)
+            player.step(gu.act(player.world))
             cycles += 1
             assert cycles * CYCLE <= LIMIT, "the motion does not end"
         start = srv.snapshot().robots[0].torso_pos
         worst = 1.0
         for _ in range(round(STAND / CYCLE)):
-            p = conn.step(gu.cycle(p))  # holds the final crouch pose
+            player.step(gu.act(player.world))  # holds the final crouch pose
             worst = min(worst, _up_z(srv))
-            assert not fall.update(p), f"fell on its {fall.side} after getting up"
+            assert not fall.fallen, f"fell on its {fall.side} after getting up"
         end = srv.snapshot().robots[0].torso_pos
         moved = math.dist(start[:2], end[:2])
-        total = (p.time or 0.0) - t0
+        total = (player.perception.time or 0.0) - t0
         print(f"\nget-up from the {side}, type {robot_type}: {gu.settle_cycles * CYCLE:.2f} s to lie still, "
               f"motion {gu.duration:.2f} s, upright and standing {total:.2f} s after the fall was detected "
               f"(up-z ≥ {worst:.3f}, moved {moved * 100:.1f} cm)")
@@ -90,7 +94,7 @@ def _get_up(port: int, srv: mjsim.ServerHandle, robot_type: int, side: str, stil
             tol = STILL_BY_TYPE.get(robot_type, STILL)
             assert moved <= tol, f"not standing still: the torso moved {moved * 100:.1f} cm"
         assert total <= LIMIT + 1e-6, f"took {total:.2f} s of simulated time"
-        assert gu.final == pytest.approx(crouch_pose(robot_type))
+        assert gu.final == pytest.approx(crouch_pose(robot_type, _leg_bend(robot_type)))
         assert gu.attempts == attempts
     finally:
         conn.close()
@@ -141,4 +145,4 @@ def test_sequences_are_well_formed() -> None:
                     spec = specs[name]
                     assert spec.low < v < spec.high, f"{side} {f.name}: {name} {math.degrees(v):.0f}°"
     with pytest.raises(ValueError):
-        GetUp(0, "left")
+        GetUp(0, "left", leg_bend=0.04)

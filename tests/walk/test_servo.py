@@ -6,8 +6,8 @@ import re
 
 import pytest
 
-from agent.behaviour.motion import CYCLE, Servo
 from agent.model import joint_specs
+from agent.skills.motion import CYCLE, Servo
 
 SPECS = dict(joint_specs(2))  # type 2: ankle pitch 8.8, roll 3.5, others 6.14 rad/s
 
@@ -22,7 +22,7 @@ def _demand(servo: Servo, wanted: dict[str, float]) -> dict[str, float]:
     velocity away, no feed-forward)."""
     target = {n: 0.0 for n in SPECS}
     target.update({n: v * CYCLE for n, v in wanted.items()})
-    return _sent(servo.commands({n: 0.0 for n in SPECS}, target, target))
+    return _sent(servo.action({n: 0.0 for n in SPECS}, target, target).encode())
 
 
 @pytest.mark.parametrize("scale", [False, True])

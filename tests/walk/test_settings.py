@@ -59,7 +59,7 @@ def test_bad_flag_and_missing_file(tmp_path: Path) -> None:
 def test_omni_section_applies_to_omnidirectional_walks_only(tmp_path: Path) -> None:
     """[omni] overrides [gait] for omnidirectional walks; the paper's walks keep [gait]; the lean
     is [omni] trunk_pitch unless the walk gives its own."""
-    from agent.walkrun import WalkSpec, gait_config, trunk_pitch
+    from agent.scenarios.walk import WalkSpec, gait_config, trunk_pitch
 
     user = tmp_path / "mine.toml"
     user.write_text("[gait]\nstep_duration = 0.3\npreview_horizon = 1.5\n"

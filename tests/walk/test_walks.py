@@ -10,7 +10,7 @@ import math
 
 import pytest
 
-from agent.walkrun import WalkReport, WalkSpec, run_walk
+from agent.scenarios.walk import WalkReport, WalkSpec, run_walk
 
 from .conftest import real_server
 

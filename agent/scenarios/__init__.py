@@ -1,0 +1,1 @@
+"""Trials run through the player loop: ping, the walk (scripted or omnidirectional), the get-up."""
