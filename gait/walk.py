@@ -30,6 +30,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+import naohip
 from gait.config import GaitConfig, MassModel, SoleGeometry, mass_model, sole_geometry
 from gait.errors import GaitError, LimitError, UnreachablePlan
 from gait.footsteps import (
@@ -57,8 +58,6 @@ _ZERO6: Angles = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def _leg_model(model: Any) -> Any:
-    import naohip
-
     if isinstance(model, str):
         try:
             return naohip.LegModel.preset(model)
@@ -190,8 +189,6 @@ class _Omni:
 
 
 def _solver(mode: str) -> tuple[Callable[..., Any], Callable[..., Any], type[Exception]]:
-    import naohip
-
     return naohip.solve_coupled, naohip.solve_independent, naohip.SolverError
 
 
@@ -680,8 +677,6 @@ def tcf_batch(res: Resolved, r: WalkResult, psi: np.ndarray) -> tuple[np.ndarray
 def solve_batch(res: Resolved, r: WalkResult, mode: str) -> Any:
     """Solve a gait-only walk (mode "none") for all cycles at once with naohip's batch solvers;
     coupled: the trunk-yaw fixed point of the module docstring, iterated on all cycles."""
-    import naohip
-
     yaw_r = r.right_foot[:, 3]
     phi_s = np.arctan2(np.sin(r.left_foot[:, 3] - yaw_r), np.cos(r.left_foot[:, 3] - yaw_r))
     psi = yaw_r + 0.5 * phi_s
@@ -711,8 +706,6 @@ def solve_batch(res: Resolved, r: WalkResult, mode: str) -> Any:
 @cache
 def _validate_envelope(res: Resolved, mode: str, strict_limits: bool) -> None:
     """Walk every envelope command (gait only), then solve all cycles in one batch."""
-    import naohip
-
     cfg = replace(res.cfg, lead_in=0.0)  # same steps, no quiet standing first
     for eta in sorted({cfg.pitch_min, 0.0, cfg.pitch_max}):
         for cmd in envelope_commands(cfg):

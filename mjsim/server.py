@@ -32,8 +32,9 @@ import numpy as np
 from mjsim import monitor as mon
 from mjsim import perceptors as pc
 from mjsim.referee import BEAM_MODES, Referee
+from mjsim.render import FrameWriter
 from mjsim.sexp import MAX_FRAME, FrameError, Sexp, atof, find, finite, frame, parse, unframe
-from mjsim.world import CYCLE, World
+from mjsim.world import CYCLE, Pose, World
 
 log = logging.getLogger("mjsim")
 
@@ -295,8 +296,6 @@ class Server:
         self._killed = False
         self._frames = None
         if render_dir:
-            from mjsim.render import FrameWriter
-
             self._frames = FrameWriter(render_dir, render_every)
         self.agent_sock = self._listen(host, agent_port, "agent")
         try:
@@ -877,8 +876,6 @@ class Server:
         return hdr
 
     def _views(self) -> tuple[object, list[mon.RobotView]]:
-        from mjsim.world import Pose
-
         w = self.world
         ball = Pose(w.ball_pos(), np.eye(3))
         robots = [mon.RobotView(a.key, a.rtype, a.side, a.unum, w.body_poses(a.key))

@@ -5,19 +5,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cache
-from typing import Literal
 
 import config
-
-Side = Literal["right", "left"]
-
-def xi(side: Side) -> int:
-    """ξ of Table 1: +1 for the right leg, -1 for the left leg."""
-    if side == "right":
-        return 1
-    if side == "left":
-        return -1
-    raise ValueError(f"side must be 'right' or 'left', not {side!r}")
+from naohip.axes import Side, axis_signs, xi
 
 
 @dataclass(frozen=True, slots=True)
@@ -140,8 +130,6 @@ def _deg(pairs: tuple[tuple[float, float], ...]) -> Limits:
 
 def _server_limits(robot_type: int) -> tuple[Limits, Limits]:
     """rcssserver3d's leg limits expressed in the paper's convention (θ = sign · server angle)."""
-    from naohip.server_map import axis_signs  # local: server_map imports this module
-
     joints = {j["perceptor"]: j for j in config.nao_model()["types"][str(robot_type)]["joints"]}
     out = []
     for prefix, side in (("rlj", "right"), ("llj", "left")):

@@ -9,46 +9,15 @@ sign_i = z_i · axis_i (±1), computed here from the model's axes rather than ty
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
-from functools import cache
 
-import config
-from naohip.model import Side, xi
-
-_PREFIX = {"right": "r", "left": "l"}
-
-
-def server_to_paper_frame(v: Sequence[float]) -> tuple[float, float, float]:
-    """A vector in the server's torso frame (x right, y forward) in the paper's TCF (x forward)."""
-    return (float(v[1]), -float(v[0]), float(v[2]))
-
-
-def paper_axes(side: Side) -> tuple[tuple[float, float, float], ...]:
-    """Joint axes z_1..z_6 of Fig. 3 in the reference pose (TCF)."""
-    s = math.sqrt(0.5)
-    x, y = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)
-    return ((0.0, s, xi(side) * s), x, y, y, y, x)
-
-
-@cache
-def axis_signs(side: Side, robot_type: int = 0) -> tuple[int, ...]:
-    """sign_i with θi = sign_i · (server angle of lj_i), from the axes in config/nao_model.json."""
-    joints = {j["perceptor"]: j for j in config.nao_model()["types"][str(robot_type)]["joints"]}
-    signs = []
-    for i, z in enumerate(paper_axes(side)):
-        a = server_to_paper_frame(joints[f"{_PREFIX[side]}lj{i + 1}"]["axis"])
-        dot = sum(p * q for p, q in zip(z, a, strict=True)) / math.sqrt(sum(q * q for q in a))
-        if abs(abs(dot) - 1.0) > 1e-3:
-            raise ValueError(f"server axis of {_PREFIX[side]}lj{i + 1} is not ±z_{i + 1} of Fig. 3")
-        signs.append(1 if dot > 0 else -1)
-    return tuple(signs)
+from naohip.axes import PREFIX, Side, axis_signs, paper_axes, server_to_paper_frame
 
 
 def joint_names(side: Side, kind: str = "perceptor") -> tuple[str, ...]:
     """Server names of a leg's joints 1..6: perceptors ``rlj1``.. or effectors ``rle1``.."""
     tag = {"perceptor": "lj", "effector": "le"}[kind]
-    return tuple(f"{_PREFIX[side]}{tag}{i}" for i in range(1, 7))
+    return tuple(f"{PREFIX[side]}{tag}{i}" for i in range(1, 7))
 
 
 def paper_to_server(
@@ -77,3 +46,7 @@ def server_to_paper(
         signs = axis_signs(side, robot_type)
         legs.append(tuple(s * float(v) for s, v in zip(signs, vals, strict=True)))
     return legs[0], legs[1]
+
+
+__all__ = ["axis_signs", "joint_names", "paper_axes", "paper_to_server", "server_to_paper",
+           "server_to_paper_frame"]
