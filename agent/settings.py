@@ -2,6 +2,8 @@
 
 Every key has a type and an allowed range; a bad value raises :class:`SettingsError` naming the
 file, the key and what is allowed. Angles are degrees in the files and radians in the values.
+The ranges of the gait, servo and balance parameters come from :mod:`config.ranges` (the one
+source, shared with ``gait.GaitConfig``); the server and robot keys have theirs here.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import config
+from config.ranges import BY_SECTION
 
 FILES = ("server.toml", "gait.toml", "balance.toml")
 
@@ -24,7 +27,8 @@ class SettingsError(ValueError):
 
 @dataclass(frozen=True, slots=True)
 class Spec:
-    """Type and allowed range of one key; ``deg`` keys are converted to radians."""
+    """Type and allowed range of one key (``lo``/``hi`` in SI units: radians for ``deg`` keys,
+    whose file values are degrees and are converted before the check)."""
 
     kind: type
     lo: float | None = None
@@ -38,12 +42,26 @@ class Spec:
             raise SettingsError(f"{where}: {key} = {value!r} must be a {self.kind.__name__}")
         if self.kind is float and not math.isfinite(value):
             raise SettingsError(f"{where}: {key} = {value!r} must be finite")
-        size = len(value) if isinstance(value, str) else value
+        size = len(value) if isinstance(value, str) else math.radians(value) if self.deg else value
         if (self.lo is not None and size < self.lo) or (self.hi is not None and size > self.hi):
             what = "length" if isinstance(value, str) else "value"
             raise SettingsError(f"{where}: {key} = {value!r} is out of range: {what} must be in "
-                                f"[{self.lo}, {self.hi}]")
+                                f"[{self._show(self.lo)}, {self._show(self.hi)}]")
         return math.radians(value) if self.deg else value
+
+    def _show(self, bound: float | None) -> float | None:
+        """A bound in the file's units (degrees for ``deg`` keys)."""
+        return None if bound is None else round(math.degrees(bound), 9) if self.deg else bound
+
+
+#: Settings keys measured in degrees in the files.
+_DEG_KEYS = {"omega_max", "pitch_min", "pitch_max", "accel_omega", "trunk_pitch", "max_correction",
+             "fall_angle"}
+
+
+def _ranged(section: str) -> dict[str, Spec]:
+    """Float specs of a section whose ranges are in :mod:`config.ranges`."""
+    return {k: Spec(float, lo, hi, deg=k in _DEG_KEYS) for k, (lo, hi) in BY_SECTION[section].items()}
 
 
 SCHEMA: dict[str, dict[str, Spec]] = {
@@ -55,29 +73,13 @@ SCHEMA: dict[str, dict[str, Spec]] = {
     "robot": {
         "team": Spec(str, 1, 15), "unum": Spec(int, 1, 11), "type": Spec(int, 0, 4),
         "beam_x": Spec(float, -15.0, 0.0), "beam_y": Spec(float, -10.0, 10.0),
-        "beam_angle": Spec(float, -180.0, 180.0),
+        "beam_angle": Spec(float, -math.pi, math.pi, deg=True),
     },
-    "gait": {
-        "step_duration": Spec(float, 0.1, 2.0), "double_support_ratio": Spec(float, 0.05, 0.8),
-        "step_height": Spec(float, 0.0, 0.08), "swing_ramp": Spec(float, 0.0, 0.5), "leg_bend": Spec(float, 0.0, 0.12),
-        "preview_horizon": Spec(float, 0.3, 3.0), "vx_max": Spec(float, 0.0, 1.5),
-        "vx_min": Spec(float, -1.0, 0.0), "vy_max": Spec(float, 0.0, 1.0),
-        "omega_max": Spec(float, 0.0, 360.0, deg=True), "pitch_min": Spec(float, -30.0, 0.0, deg=True),
-        "pitch_max": Spec(float, 0.0, 40.0, deg=True), "accel_x": Spec(float, 0.05, 5.0),
-        "accel_y": Spec(float, 0.05, 5.0), "accel_omega": Spec(float, 5.0, 1440.0, deg=True),
-    },
-    "control": {"p_gain": Spec(float, 0.1, 50.0), "feed_forward": Spec(bool), "scale_legs": Spec(bool)},
-    "balance": {
-        "gyro_pitch_ankle": Spec(float, -1.0, 1.0), "gyro_roll_ankle": Spec(float, -1.0, 1.0),
-        "gyro_roll_hip": Spec(float, -1.0, 1.0), "tilt_pitch_ankle": Spec(float, -3.0, 3.0),
-        "tilt_roll_hip": Spec(float, -3.0, 3.0), "damp_pitch_ankle": Spec(float, -3.0, 3.0),
-        "damp_roll_ankle": Spec(float, -3.0, 3.0), "damp_roll_hip": Spec(float, -3.0, 3.0),
-        "heading_gain": Spec(float, 0.0, 5.0),
-        "max_correction": Spec(float, 0.0, 45.0, deg=True), "fall_angle": Spec(float, 10.0, 90.0, deg=True),
-    },
+    "gait": _ranged("gait"),
+    "control": {**_ranged("control"), "feed_forward": Spec(bool), "scale_legs": Spec(bool)},
+    "balance": _ranged("balance"),
+    "omni": _ranged("omni"),  # omnidirectional walking: [gait] keys that differ, and the lean
 }
-# omnidirectional walking: [gait] keys that differ from the paper's scripted walks, and the lean
-SCHEMA["omni"] = {**SCHEMA["gait"], "trunk_pitch": Spec(float, 0.0, 20.0, deg=True)}
 _PER_TYPE = ("gait", "balance", "control")  # sections robot_types.toml may override
 
 

@@ -13,6 +13,7 @@ from functools import cache
 from typing import Literal
 
 import config
+from config.ranges import GAIT as RANGES
 from gait.errors import GaitError
 
 
@@ -51,6 +52,10 @@ class GaitConfig:
 
     Trunk yaw fixed point (coupled mode, see :mod:`gait.walk`): ``fixed_point_tol`` (rad) and
     ``fixed_point_max_iter``.
+
+    The tunables' ranges are those of :data:`config.ranges.GAIT` (shared with the settings
+    loader); the checks here add what a range cannot say (dt divides the cycle, single support
+    lasts a cycle, pitch_min <= 0 <= pitch_max, ...).
     """
 
     cycle: float = 0.02
@@ -89,6 +94,10 @@ class GaitConfig:
     fixed_point_max_iter: int = 30
 
     def __post_init__(self) -> None:
+        for name, (lo, hi) in RANGES.items():  # the tunables' ranges (config.ranges, shared)
+            v = getattr(self, name)
+            if not (math.isfinite(v) and lo <= v <= hi):
+                raise GaitError(f"GaitConfig.{name} = {v!r} is out of range [{lo:g}, {hi:g}] (config.ranges)")
         positive = ("cycle", "dt", "step_duration", "sway_duration", "preview_horizon", "qe", "r",
                     "gravity", "accel_x", "accel_y", "accel_omega")
         for name in positive:

@@ -12,6 +12,7 @@ from functools import cache
 import numpy as np
 
 from mjsim import robot as rb
+from mjsim.field import FIELD_LINES, LANDMARKS
 from mjsim.world import World
 
 #: Vision settings of naoneckhead.rsg / RestrictedVisionPerceptor.
@@ -24,42 +25,6 @@ CALIBRATION_ERROR = 0.005
 VISION_INTERVAL = 3
 SEEN_PARTS = ("head", "rlowerarm", "llowerarm", "rfoot", "lfoot")
 
-#: Landmarks (world, m) in the order they appear in See (goals, flags, then the ball).
-LANDMARKS: tuple[tuple[str, tuple[float, float, float]], ...] = (
-    ("G1L", (-15.0, 1.05, 0.8)),
-    ("G2L", (-15.0, -1.05, 0.8)),
-    ("G2R", (15.0, -1.05, 0.8)),
-    ("G1R", (15.0, 1.05, 0.8)),
-    ("F1L", (-15.0, 10.0, 0.0)),
-    ("F2L", (-15.0, -10.0, 0.0)),
-    ("F1R", (15.0, 10.0, 0.0)),
-    ("F2R", (15.0, -10.0, 0.0)),
-)
-
-
-def _field_lines() -> tuple[tuple[tuple[float, float, float], tuple[float, float, float]], ...]:
-    lines = [
-        ((0.0, -10.0, 0.0), (0.0, 10.0, 0.0)),
-        ((-15.0, -10.0, 0.0), (-15.0, 10.0, 0.0)),
-        ((15.0, -10.0, 0.0), (15.0, 10.0, 0.0)),
-        ((-15.0, 10.0, 0.0), (15.0, 10.0, 0.0)),
-        ((-15.0, -10.0, 0.0), (15.0, -10.0, 0.0)),
-    ]
-    for s in (-1.0, 1.0):
-        lines += [
-            ((s * 13.2, -3.0, 0.0), (s * 13.2, 3.0, 0.0)),
-            ((s * 13.2, 3.0, 0.0), (s * 15.0, 3.0, 0.0)),
-            ((s * 13.2, -3.0, 0.0), (s * 15.0, -3.0, 0.0)),
-        ]
-    pts = [(2.0 * math.cos(math.radians(a)), 2.0 * math.sin(math.radians(a))) for a in
-           range(0, 360, 36)]
-    for i in range(10):
-        (x0, y0), (x1, y1) = pts[i], pts[(i + 1) % 10]
-        lines.append(((x0, y0, 0.0), (x1, y1, 0.0)))
-    return tuple(lines)
-
-
-FIELD_LINES = _field_lines()
 _LM_POS = np.array([p for _, p in LANDMARKS])
 _LINE_A = np.array([a for a, _ in FIELD_LINES])
 _LINE_B = np.array([b for _, b in FIELD_LINES])

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mjsim.field import BALL_RADIUS, GOAL_HEIGHT, GOAL_WIDTH, HALF_LENGTH
+
 PLAY_MODES = (
     "BeforeKickOff", "KickOff_Left", "KickOff_Right", "PlayOn", "KickIn_Left", "KickIn_Right",
     "corner_kick_left", "corner_kick_right", "goal_kick_left", "goal_kick_right",
@@ -16,9 +18,8 @@ PLAY_MODES = (
 HALF_TIME = 300.0
 GOAL_PAUSE = 3.0
 DROP_BALL_TIME = 15.0
-GOAL_X = 15.0 + 0.042
-GOAL_HALF_WIDTH = 1.05
-GOAL_HEIGHT = 0.8
+GOAL_X = HALF_LENGTH + BALL_RADIUS  # the whole ball behind the goal line
+GOAL_HALF_WIDTH = GOAL_WIDTH / 2
 BEAM_MODES = ("BeforeKickOff", "Goal_Left", "Goal_Right")
 
 
@@ -27,7 +28,7 @@ class Event:
     """Something the server must carry out for the referee."""
 
     kind: str  # "reset_ball" | "ball" (move the ball to pos)
-    pos: tuple[float, float, float] = (0.0, 0.0, 0.042)
+    pos: tuple[float, float, float] = (0.0, 0.0, BALL_RADIUS)
 
 
 _RESET_BALL = Event("reset_ball")

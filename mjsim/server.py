@@ -31,6 +31,7 @@ import numpy as np
 
 from mjsim import monitor as mon
 from mjsim import perceptors as pc
+from mjsim.field import BALL_RADIUS, CIRCLE_RADIUS, HALF_LENGTH, HALF_WIDTH, OFFSIDE_X
 from mjsim.referee import BEAM_MODES, Referee
 from mjsim.render import FrameWriter
 from mjsim.sexp import MAX_FRAME, FrameError, Sexp, atof, find, finite, frame, parse, unframe
@@ -101,7 +102,6 @@ SCENE_FILES = ("rsg/agent/nao/nao_hetero.rsg", "rsg/agent/nao/nao.rsg")
 #: first perception on (determinism).
 SYNC_GRACE_PERCEPTS = 1
 MONITOR_INTERVAL = 2
-CIRCLE_RADIUS = 2.0
 MAX_ROBOT_TYPE_COUNT = 7
 MAX_SUM_TWO_TYPES = 9
 MIN_ROBOT_TYPES = 3
@@ -549,7 +549,7 @@ class Server:
         w, ref = self.world, self.referee
         if head == "playMode" and len(e) > 1 and isinstance(e[1], str):
             if ref.set_mode(e[1]) and e[1] == "BeforeKickOff":
-                w.set_ball((0.0, 0.0, 0.042), (0.0, 0.0, 0.0))
+                w.set_ball((0.0, 0.0, BALL_RADIUS), (0.0, 0.0, 0.0))
         elif head == "kickOff" and len(e) > 1:
             ref.kick_off(str(e[1]), self.rng)
         elif head == "dropBall":
@@ -701,8 +701,8 @@ class Server:
             x += self.rng.uniform(-BEAM_NOISE_XY, BEAM_NOISE_XY)
             y += self.rng.uniform(-BEAM_NOISE_XY, BEAM_NOISE_XY)
             rot += self.rng.uniform(-BEAM_NOISE_ANGLE, BEAM_NOISE_ANGLE)
-        x = min(max(x, -15.0), 0.0)
-        y = min(max(y, -10.0), 10.0)
+        x = min(max(x, -HALF_LENGTH), 0.0)
+        y = min(max(y, -HALF_WIDTH), HALF_WIDTH)
         heading = math.radians(rot)
         if a.side == "right":
             x, y, heading = -x, -y, heading + math.pi
@@ -713,7 +713,7 @@ class Server:
 
     def _enforce_positions(self) -> None:
         """Before kick-off and at a kick-off robots stay out of the opponents' half (and the
-        non-kicking team out of the centre circle); offenders go to x = -/+2.5, y kept."""
+        non-kicking team out of the centre circle); offenders go to x = -/+OFFSIDE_X, y kept."""
         mode = self.referee.play_mode
         if mode not in ("BeforeKickOff", "KickOff_Left", "KickOff_Right"):
             return
@@ -736,7 +736,7 @@ class Server:
                 bad = into_opp or bool(np.any(r < CIRCLE_RADIUS + BOX_MARGIN))
             if bad:
                 t = w.torso_pose(a.key).pos
-                w.place(a.key, (sign * 2.5, float(t[1]), float(t[2])), None)
+                w.place(a.key, (sign * OFFSIDE_X, float(t[1]), float(t[2])), None)
 
     def _any_offender(self, kicking: str | None) -> bool:
         """Whether ``_enforce_positions`` would move anybody, for every robot at once (the

@@ -43,6 +43,7 @@ import mujoco
 import numpy as np
 
 from mjsim import robot as rb
+from mjsim.field import BALL_MASS, BALL_RADIUS, FIELD_LENGTH, GOAL_DEPTH, GOAL_WIDTH
 
 CYCLE = 0.02
 TIMESTEP = 0.005
@@ -52,14 +53,7 @@ NOSLIP = 0
 HOLD_GAIN = 40.0
 HOLD_SLACK = 0.05
 GRAVITY = 9.81
-BALL_RADIUS = 0.042
-BALL_MASS = 0.026
 BALL_DRAG = 0.01
-FIELD_LENGTH = 30.0
-FIELD_WIDTH = 20.0
-GOAL_WIDTH = 2.1
-GOAL_DEPTH = 0.6
-GOAL_HEIGHT = 0.8
 MAX_ROBOTS = 30
 ALL_BITS = (1 << (MAX_ROBOTS + 1)) - 1
 
