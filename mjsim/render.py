@@ -5,8 +5,6 @@ from __future__ import annotations
 
 import logging
 import os
-import struct
-import zlib
 from pathlib import Path
 
 import mujoco
@@ -18,17 +16,11 @@ log = logging.getLogger("mjsim")
 
 
 def write_png(path: Path, rgb: np.ndarray) -> None:
-    """Write an 8-bit RGB image (h x w x 3) as PNG, no dependencies."""
-    h, w, _ = rgb.shape
-    raw = b"".join(b"\0" + rgb[y].tobytes() for y in range(h))
+    """Write an 8-bit RGB image (h x w x 3) as PNG (matplotlib; imported here because it takes
+    0.7 s, which every simulator start would pay for frames that are rarely wanted)."""
+    import matplotlib.image
 
-    def chunk(kind: bytes, data: bytes) -> bytes:
-        return (struct.pack(">I", len(data)) + kind + data
-                + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
-
-    png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
-           + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
-    path.write_bytes(png)
+    matplotlib.image.imsave(path, rgb, format="png")
 
 
 class FrameWriter:

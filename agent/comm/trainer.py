@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
+import numpy as np
+
 from agent.comm.connection import FramedSocket, open_socket
 from agent.comm.perception import PLAY_MODES, SExpr
 from agent.comm.protocol import DEFAULT_MAX_FRAME, parse_sexprs
@@ -28,10 +30,8 @@ TEAMS = ("Left", "Right", "None")
 
 
 def _mul(a: Matrix, b: Matrix) -> Matrix:
-    """Column-major 4×4 product a·b."""
-    return tuple(
-        sum(a[k * 4 + r] * b[c * 4 + k] for k in range(4)) for c in range(4) for r in range(4)
-    )
+    """Column-major 4×4 product a·b (column-major a read row by row is aᵀ, and bᵀaᵀ = (ab)ᵀ)."""
+    return tuple((np.reshape(b, (4, 4)) @ np.reshape(a, (4, 4))).ravel().tolist())
 
 
 @dataclass(frozen=True, slots=True)

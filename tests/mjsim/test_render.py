@@ -7,7 +7,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+import matplotlib.image
+import numpy as np
 import pytest
+
+from mjsim.render import write_png
 
 SCRIPT = """
 import sys
@@ -32,3 +36,13 @@ def test_frames_are_written_as_png(tmp_path: Path) -> None:
     files = sorted(tmp_path.glob("frame_*.png"))
     assert [f.name for f in files] == ["frame_000000.png", "frame_000001.png", "frame_000002.png"]
     assert files[0].read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
+
+
+def test_write_png_round_trip(tmp_path: Path) -> None:
+    """The PNG writer (no GL needed): the pixels read back are the ones written."""
+    rgb = np.arange(4 * 6 * 3, dtype=np.uint8).reshape(4, 6, 3) * 3
+    write_png(tmp_path / "x.png", rgb)
+    assert (tmp_path / "x.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    back = matplotlib.image.imread(tmp_path / "x.png")
+    assert back.shape[:2] == (4, 6)
+    np.testing.assert_array_equal(np.round(back[..., :3] * 255).astype(np.uint8), rgb)
