@@ -117,8 +117,10 @@ def test_corrections_hold_the_reference_tilt() -> None:
     for _ in range(120):  # the low-pass settles (0.8^120 ≈ 2e-12)
         w.update(_p(0.05 + 0.02, -0.01))  # leans 0.02 further forward, rolls by -0.01
     right, left = b.corrections(w, "left")
-    assert right == pytest.approx([0.0, 0.0, 0.0, 0.0, 0.3 * 0.02, 0.0], abs=1e-6)
-    assert left == pytest.approx([0.0, 0.2 * -0.01, 0.0, 0.0, 0.3 * 0.02, 0.0], abs=1e-6)
+    pitch, roll = torso_tilt(_p(0.05 + 0.02, -0.01))  # (0.07, -0.01) up to the roll's cos
+    assert right == pytest.approx([0.0, 0.0, 0.0, 0.0, 0.3 * (pitch - 0.05), 0.0], abs=1e-9)
+    assert left == pytest.approx([0.0, 0.2 * roll, 0.0, 0.0, 0.3 * (pitch - 0.05), 0.0], abs=1e-9)
+    assert pitch - 0.05 == pytest.approx(0.02, abs=1e-5) and roll == pytest.approx(-0.01)
     for _ in range(60):
         w.update(_p(0.05 + 1.0))
     assert b.corrections(w, "double")[0][4] == pytest.approx(math.radians(10.0))  # max_correction
@@ -226,7 +228,7 @@ def test_omni_schedule_heading_hold() -> None:
     # once per step after the start: ω = -k·yaw, and the command stays inside the limit ellipsoid
     times = [c[0] for c in rest]
     assert times[0] == pytest.approx(0.6 + cfg.step_duration, abs=0.02)
-    assert all(b - a == pytest.approx(cfg.step_duration, abs=0.021) for a, b in zip(times, times[1:]))
+    assert all(b - a == pytest.approx(cfg.step_duration, abs=0.021) for a, b in zip(times, times[1:], strict=False))
     for _, vx, vy, om in rest:
         assert om == pytest.approx(-0.05)
         assert command_norm(cfg, Command(vx, vy, om)) <= 1.0 and vx < 0.6
