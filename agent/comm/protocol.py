@@ -2,7 +2,7 @@
 
 ``parse_perception(payload)`` turns one server message (bytes) into a :class:`Perception`. A fast
 path validates the whole message against the exact grammar the server prints with one regular
-expression and then extracts values with a few ``findall`` passes; anything else (other spacing,
+expression and then cuts the values out with str methods; anything else (other spacing, order,
 unknown tags, extra fields) goes through a general S-expression parser that keeps unknown tags.
 Both paths give equal results; malformed input raises :class:`ParseError` and nothing else. The
 canonical path leaves the numbers of the vision lines as validated text, converted on first read.
@@ -138,85 +138,63 @@ _TC = r"(" + _T + r")"
 _NM = _C + "++"
 _NMC = r"(" + _NM + r")"
 _POL = r"\(pol " + _T + r" " + _T + r" " + _T + r"\)"
-_POLC = r"\(pol " + _TC + r" " + _TC + r" " + _TC + r"\)"
-_PSUB = r" \((?:team|id) " + _C + r"+\)"
-_SEE_ITEM = (
-    r"\(L " + _POL + r" " + _POL + r"\)"
-    r"|\(P(?:" + _PSUB + r")*+(?: \(" + _NM + r" " + _POL + r"\))*+\)"
-    r"|\(" + _NM + r" " + _POL + r"\)"
-)
-_GS_ITEM = r" \((?:unum|team|sl|sr|t|pm) " + _C + r"+\)"
 _HJ = r"\(HJ \(n " + _NM + r"\) \(ax " + _T + r"\)\)"
-_FRP = (
-    r"\(FRP \(n " + _NM + r"\) \(c " + _T + r" " + _T + r" " + _T + r"\) \(f "
-    + _T + r" " + _T + r" " + _T + r"\)\)"
-)
-_HEAR = r"\(hear " + _C + r"* " + _NM + r" " + _NM + r" " + _NM + r"\)"
-_SEE_BODY = r"(?:(?:" + _SEE_ITEM + r")(?: (?:" + _SEE_ITEM + r"))*+)?"  # "(See )" when empty
-_SEE = r"\(See " + _SEE_BODY + r"\)"
 _GYR = r"\(GYR \(n " + _NMC + r"\) \(rt " + _TC + r" " + _TC + r" " + _TC + r"\)\)"
 _ACC = r"\(ACC \(n " + _NMC + r"\) \(a " + _TC + r" " + _TC + r" " + _TC + r"\)\)"
 _OBJ = r"\(" + _NM + r" " + _POL + r"\)"
 # (a part named "P" would look like the start of a player group to the splitting below)
 _PG = r"\(P \(team " + _NM + r"\) \(id [0-9]+\)(?: (?!\(P )" + _OBJ + r")++\)"
 #: A number float() always accepts; the numbers of canonical lines have this form, so converting
-#: them can wait until the lines are read (nan, exponents, ".5" etc. take the _VALID path).
+#: them can wait until the lines are read (nan, exponents, ".5" etc. take the general path).
 _NUM = r"[-+]?+[0-9]++\.?+[0-9]*+"
 _POLN = r"\(pol " + _NUM + r" " + _NUM + r" " + _NUM + r"\)"
 _LINE = r"\(L " + _POLN + r" " + _POLN + r"\)"
-_HJS = r"((?:" + _HJ + r")*+)"
-_FRP_C = (
-    r"\(FRP \(n " + _NMC + r"\) \(c " + _TC + r" " + _TC + r" " + _TC + r"\) \(f "
-    + _TC + r" " + _TC + r" " + _TC + r"\)\)"
-)
-#: HJ runs with up to 4 FRP elements between them (type 4 has 4 feet/toes): 1 + 4 * 8 groups.
-_JS = _HJS + (r"(?:" + _FRP_C + _HJS + r")?") * 4
+
+
+def _js(p: str) -> str:
+    """An HJ run ``<p>``, then up to 4 times an FRP element (``<p>f<i>``: name, c xyz, f xyz) and
+    the HJ run after it (``<p>h<i>``); type 4 has 4 feet and toes."""
+    out = r"(?P<" + p + r">(?:" + _HJ + r")*+)"
+    for i in range(4):
+        out += (r"(?:\(FRP \(n (?P<" + p + f"f{i}" + r">" + _NM + r")\) \(c " + _TC + r" " + _TC + r" "
+                + _TC + r"\) \(f " + _TC + r" " + _TC + r" " + _TC + r"\)\)(?P<" + p + f"h{i}" + r">(?:"
+                + _HJ + r")*+))?")
+    return out
+
+
 _I = r"([0-9]+)"
 #: The message exactly as the server writes it: perceptor order of nao_model.json, GS items in
 #: the server's order, in See player groups, the static group (flags, goals, ball), more player
 #: groups, then the lines; single spaces everywhere. Values are cut out of it with str methods.
+#: rcssserver3d and mjsim write their messages this way (all 954 recorded ones); anything else
+#: takes the general parser.
 _CANONICAL = _rx(
-    r"\(time \(now " + _TC + r"\)\)"
+    r"\(time \(now (?P<now>" + _T + r")\)\)"
     r"\(GS (?:\(unum " + _I + r"\) \(team " + _NMC + r"\) )?"
     r"\(sl " + _I + r"\) \(sr " + _I + r"\) \(t " + _TC + r"\) \(pm " + _NMC + r"\)\)"
     r"((?:\(hear " + _C + r"* " + _T + r" " + _T + r" " + _NM + r"\))*+)"
-    + _GYR + _ACC + _JS
-    + r"(?:(\(See )"
+    + _GYR + _ACC + _js("js1")
+    + r"(?:(?P<see>\(See )"
     r"(?P<pa>" + _PG + r"(?: " + _PG + r")*+)?"
     r"(?:(?(pa) )(?P<st>" + _OBJ + r"(?: " + _OBJ + r")*+))?"
     r"(?:(?(st) |(?(pa) ))(?P<pb>" + _PG + r"(?: " + _PG + r")*+))?"
     r"(?:(?(pb) |(?(st) |(?(pa) )))(?P<ln>" + _LINE + r"(?: " + _LINE + r")*+))?"
     r"\))?"
-    + _JS
+    + _js("js2")
 )
-#: The same elements in any order and number.
-_VALID = _rx(
-    r"(?:" + _HJ + r"|" + _SEE + r"|\(time \(now " + _T + r"\)\)"
-    r"|\(GS(?:" + _GS_ITEM + r")*+\)|" + _GYR + r"|" + _ACC + r"|" + _FRP + r"|" + _HEAR
-    + r")++"
-)
-_F_HJ = _rx(r"\(HJ \(n " + _NMC + r"\) \(ax " + _TC + r"\)\)")
-_F_TIME = _rx(r"\(time \(now " + _TC + r"\)\)")
-_F_GS = _rx(r"\(GS((?:" + _GS_ITEM + r")*+)\)")
-_F_GS_ITEM = _rx(r"\((\w+) (" + _C + r"+)\)")
-_F_GYR = _rx(_GYR)
-_F_ACC = _rx(_ACC)
-_F_FRP = _rx(
-    r"\(FRP \(n " + _NMC + r"\) \(c " + _TC + r" " + _TC + r" " + _TC + r"\) \(f "
-    + _TC + r" " + _TC + r" " + _TC + r"\)\)"
-)
-_F_HEAR = _rx(r"\(hear (" + _C + r"*) " + _NMC + r" " + _NMC + r" " + _NMC + r"\)")
+_G = {k: v - 1 for k, v in _CANONICAL.groupindex.items()}  # group name → index in m.groups()
+#: Where each HJ/FRP span starts (its HJ run; the FRP blocks follow, 8 groups each).
+_RUNS = (_G["js1"], _G["js2"])
+_SEE_AT = _G["see"]  # "(See " (None: no vision), then the groups pa, st, pb, ln
+assert _G["js1"] == 16 and _G["js2"] - _G["js1"] == 38 and _G["js1f0"] == 17 and _G["js1h0"] == 24  # noqa: S101
+assert [_G[k] for k in ("pa", "st", "pb", "ln")] == [_SEE_AT + i for i in (1, 2, 3, 4)]  # noqa: S101
 _hear_make = fast_constructor(Hear)
-_F_SEE = _rx(r"\(See (" + _SEE_BODY + r")\)")
-_F_SEE_ITEM = _rx(
-    r"\(L " + _POLC + r" " + _POLC + r"\)"
-    r"|\(P((?:" + _PSUB + r")*+(?: \(" + _NM + r" " + _POL + r"\))*+)\)"
-    r"|\(" + _NMC + r" " + _POLC + r"\)"
-)
-_F_P_ITEM = _rx(r"\((team|id) (" + _C + r"+)\)|\(" + _NMC + r" " + _POLC + r"\)")
 _INT = _rx(r"[-+]?[0-9]+")
 _NUM_TOKEN = _rx(_T)
 
+# Positional constructors that skip the frozen dataclass __init__ (fast_constructor): on the 954
+# recorded messages they save 42-64 % of the construction work they replace (Polar: 475 vs
+# 812 ns) and 12-16 % of the whole parse; kept.
 _polar = fast_constructor(Polar)
 _player = fast_constructor(SeenPlayer)
 _foot = fast_constructor(FootPressure)
@@ -269,38 +247,6 @@ def _hear(atoms: list[str] | tuple[str, ...]) -> Hear:
     return Hear(team, _float_s(t), None if d == "self" else _float_s(d), text)
 
 
-def _vision_fast(body: str) -> Vision:
-    f = float
-    ball = None
-    names: list[str] = []
-    vals: list[float] = []
-    lines: list[float] = []
-    players: list[SeenPlayer] = []
-    for a, b, c, d, e, g, pbody, name, x, y, z in _F_SEE_ITEM.findall(body):
-        if a:
-            lines += (f(a), f(b), f(c), f(d), f(e), f(g))
-        elif name:
-            if name == "B":
-                ball = _polar(f(x), f(y), f(z))
-            else:
-                names.append(name)
-                vals += (f(x), f(y), f(z))
-        else:
-            team = unum = None
-            pn: list[str] = []
-            pv: list[float] = []
-            for key, val, part, x, y, z in _F_P_ITEM.findall(pbody):
-                if part:
-                    pn.append(part)
-                    pv += (f(x), f(y), f(z))
-                elif key == "team":
-                    team = val
-                else:
-                    unum = _int(val)
-            players.append(_player(team, unum, tuple(pn), tuple(pv)))
-    return _vision_make(ball, tuple(names), tuple(vals), tuple(lines), tuple(players), ())
-
-
 def _hears(text: str) -> tuple[Hear, ...]:
     """The hear run of a canonical message: "(hear team time direction text)…", single spaces."""
     f = float
@@ -318,7 +264,7 @@ def _canonical(m: re.Match[str]) -> Perception:
     (t, unum, side, sl, sr, gt, pm, hear_s, gn, gx, gy, gz, an, ax, ay, az) = g[:16]
     feet: dict[str, FootPressure] = {}
     js = ""
-    for run in (16, 54):  # the two HJ/FRP spans: an HJ run, then up to 4 times FRP + HJ run
+    for run in _RUNS:  # the two HJ/FRP spans: an HJ run, then up to 4 times FRP + HJ run
         js += g[run]
         for b in range(run + 1, run + 33, 8):  # an absent FRP group means no later one either
             n = g[b]
@@ -340,7 +286,7 @@ def _canonical(m: re.Match[str]) -> Perception:
         MappingProxyType(rad),
         MappingProxyType(deg),
         MappingProxyType(feet),
-        None if g[49] is None else _vision_canonical(g[50], g[51], g[52], g[53]),
+        None if g[_SEE_AT] is None else _vision_canonical(*g[_SEE_AT + 1 : _SEE_AT + 5]),
         _hears(hear_s) if hear_s else (),
         (),
     )
@@ -353,7 +299,9 @@ def _line_values(ln: str) -> tuple[float, ...]:
 
 def _vision_canonical(pa: str | None, st: str | None, pb: str | None, ln: str | None) -> Vision:
     f = float
-    lines = partial(_line_values, ln) if ln else ()  # converted on first read (always valid)
+    # converted on first read (always valid): saves 17-31 % of the parse while nobody reads the
+    # lines (today; ~100 % of the conversion it defers), nothing once they are read; kept for now
+    lines = partial(_line_values, ln) if ln else ()
     ball = None
     names: tuple[str, ...] = ()
     vals: tuple[float, ...] = ()
@@ -384,41 +332,6 @@ def _vision_canonical(pa: str | None, st: str | None, pb: str | None, ln: str | 
                 del q[0::4]
                 players.append(_player(team, int(unum), pnames, tuple(map(f, q))))
     return _vision_make(ball, names, vals, lines, tuple(players), ())
-
-
-def _fast(p: str) -> Perception:
-    """Values of a message that matched ``_VALID`` (known elements, any order; last one wins)."""
-    f = float
-    times = _F_TIME.findall(p)
-    time = times[-1] if times else None
-    gs = None
-    for body in _F_GS.findall(p):
-        gs = _game_state(_F_GS_ITEM.findall(body))
-    gyro = accel = None
-    for n, x, y, z in _F_GYR.findall(p):
-        gyro = Gyro(n, f(x), f(y), f(z))
-    for n, x, y, z in _F_ACC.findall(p):
-        accel = Accel(n, f(x), f(y), f(z))
-    deg = {n: f(v) for n, v in _F_HJ.findall(p)}
-    feet = {
-        n: FootPressure(n, f(a), f(b), f(c), f(d), f(e), f(g))
-        for n, a, b, c, d, e, g in _F_FRP.findall(p)
-    }
-    hear = tuple(_hear(h) for h in _F_HEAR.findall(p))
-    vision = None
-    for body in _F_SEE.findall(p):
-        vision = _vision_fast(body)
-    return Perception(
-        None if time is None else f(time),
-        gs,
-        gyro,
-        accel,
-        MappingProxyType({k: v * _DEG for k, v in deg.items()}),
-        MappingProxyType(deg),
-        MappingProxyType(feet),
-        vision,
-        hear,
-    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -609,10 +522,8 @@ def parse_perception(payload: bytes) -> Perception:
     text = bytes(payload).decode("latin-1")
     try:
         m = _CANONICAL.fullmatch(text)
-        if m is not None:
+        if m is not None:  # saves 78-91 % of the general parser's time (scripts/bench_protocol.py)
             return _canonical(m)
-        if _VALID.fullmatch(text) is not None:
-            return _fast(text)
         return _general(text)
     except ParseError:
         raise

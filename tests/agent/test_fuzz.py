@@ -9,7 +9,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from agent.comm.perception import Perception
-from agent.comm.protocol import _VALID, FrameReader, _fast, _general, parse_perception, parse_sexprs
+from agent.comm.protocol import FrameReader, _general, parse_perception, parse_sexprs
 from agent.errors import FrameTooLarge, ParseError
 
 SAMPLES = [
@@ -53,8 +53,6 @@ def check(data: bytes) -> None:
     except ParseError as e:  # pragma: no cover - would be a fast/general disagreement
         raise AssertionError(f"fast path accepted what the general parser rejects: {e}") from e
     assert p == slow
-    if _VALID.fullmatch(text):
-        assert _fast(text) == slow
 
 
 EXAMPLES = int(os.environ.get("FUZZ_EXAMPLES", "300"))
