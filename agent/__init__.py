@@ -10,7 +10,10 @@ the perception value types, :class:`World`, :class:`Action` and :class:`Player`.
 imports ``mjsim``.
 """
 
+from agent.comm.commands import beam, hinge, hinge_velocities, init, say, scene, syn
 from agent.comm.connection import CYCLE, Connection, CycleStats
+from agent.comm.frames import DEFAULT_MAX_FRAME, FrameReader, encode_frame
+from agent.comm.parse import parse_perception, parse_sexprs
 from agent.comm.perception import (
     PLAY_MODES,
     Accel,
@@ -23,20 +26,6 @@ from agent.comm.perception import (
     SeenPlayer,
     Vision,
     VisionLine,
-)
-from agent.comm.protocol import (
-    DEFAULT_MAX_FRAME,
-    FrameReader,
-    beam,
-    encode_frame,
-    hinge,
-    hinge_velocities,
-    init,
-    parse_perception,
-    parse_sexprs,
-    say,
-    scene,
-    syn,
 )
 from agent.comm.trainer import AgentPose, MonitorParser, MonitorState, Trainer
 from agent.errors import (

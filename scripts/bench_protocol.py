@@ -1,4 +1,4 @@
-"""Benchmark: µs per ``agent.comm.protocol.parse_perception`` of real vision-cycle messages.
+"""Benchmark: µs per ``agent.comm.parse.parse_perception`` of real vision-cycle messages.
 
 Messages come from the recordings in tests/fixtures/rcssserver3d-0.7.3:
   * ``largest-real``: the largest recorded message (a vision cycle seeing two robots, 17 lines);
@@ -25,7 +25,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from agent.comm.protocol import _general, parse_perception  # noqa: E402
+from agent.comm.parse import _general, parse_perception  # noqa: E402
 
 FIXTURES = ROOT / "tests" / "fixtures" / "rcssserver3d-0.7.3"
 

@@ -14,7 +14,7 @@ import statistics
 import time
 
 import mjsim
-from agent.comm.protocol import parse_perception
+from agent.comm.parse import parse_perception
 from agent.scenarios.walk import OmniSchedule, WalkSpec, make_generator, run_walk
 from agent.settings import load_settings
 from agent.skills.motion import Servo

@@ -102,7 +102,7 @@ def _cycles() -> list[list[str]]:
 
 def test_the_graph_sees_the_packages() -> None:
     """The walk finds the modules and their edges (a broken walk would pass everything below)."""
-    assert {"agent.comm.protocol", "agent.runtime.player", "gait.pose", "naohip.axes", "mjsim.server"} <= set(MODULES)
+    assert {"agent.comm.parse", "agent.runtime.player", "gait.pose", "naohip.axes", "mjsim.server"} <= set(MODULES)
     assert any(t == "agent.comm.connection" for t, _, _ in GRAPH["agent.runtime.player"])
     assert any(t == "gait.pose" for t, _, _ in GRAPH["gait.swing"])
 

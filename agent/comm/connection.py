@@ -8,10 +8,12 @@ import time
 from collections import deque
 from dataclasses import dataclass
 
+from agent.comm.commands import init
+from agent.comm.commands import scene as scene_cmd
+from agent.comm.commands import syn as syn_cmd
+from agent.comm.frames import DEFAULT_MAX_FRAME, FrameReader, encode_frame
+from agent.comm.parse import parse_perception
 from agent.comm.perception import Perception
-from agent.comm.protocol import DEFAULT_MAX_FRAME, FrameReader, encode_frame, init, parse_perception
-from agent.comm.protocol import scene as scene_cmd
-from agent.comm.protocol import syn as syn_cmd
 from agent.errors import (
     ConnectError,
     CycleTimeout,

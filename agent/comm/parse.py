@@ -1,4 +1,4 @@
-"""rcssserver3d wire protocol: length-prefixed framing, S-expression parsing, command encoding.
+"""Parsing of rcssserver3d's perception messages (S-expressions) into :class:`Perception` values.
 
 ``parse_perception(payload)`` turns one server message (bytes) into a :class:`Perception`. A fast
 path validates the whole message against the exact grammar the server prints with one regular
@@ -12,8 +12,7 @@ from __future__ import annotations
 
 import math
 import re
-import struct
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable
 from functools import partial
 from types import MappingProxyType
 from typing import Any
@@ -31,96 +30,13 @@ from agent.comm.perception import (
     Vision,
     fast_constructor,
 )
-from agent.errors import FrameTooLarge, ParseError
-from agent.model import check_robot_type, effector_specs
+from agent.errors import ParseError
 
-__all__ = [
-    "DEFAULT_MAX_FRAME",
-    "FrameReader",
-    "beam",
-    "encode_frame",
-    "hinge",
-    "hinge_velocities",
-    "init",
-    "parse_perception",
-    "parse_sexprs",
-    "say",
-    "scene",
-    "syn",
-]
+__all__ = ["MAX_DEPTH", "parse_perception", "parse_sexprs"]
 
-#: Default cap on an incoming frame's announced length (1 MiB).
-DEFAULT_MAX_FRAME = 1 << 20
 #: Deepest S-expression nesting accepted by the general parser.
 MAX_DEPTH = 64
-_HEADER = struct.Struct(">I")
 _DEG = math.pi / 180.0
-
-# --------------------------------------------------------------------------------------------
-# Framing
-
-
-def encode_frame(payload: bytes | str) -> bytes:
-    """``payload`` with its 4-byte big-endian length prefix (str is encoded as ASCII)."""
-    if isinstance(payload, str):
-        payload = payload.encode("ascii")
-    if len(payload) > 0xFFFFFFFF:
-        raise ValueError("payload longer than 2**32 - 1 bytes")
-    return _HEADER.pack(len(payload)) + payload
-
-
-class FrameReader:
-    """Sans-IO frame splitter: ``feed`` raw TCP bytes, get complete payloads back.
-
-    An announced length above ``max_frame`` raises :class:`FrameTooLarge` as soon as the header is
-    complete, before any of the body is buffered; the reader is then unusable (``failed``).
-    """
-
-    __slots__ = ("max_frame", "_buf", "_need", "failed")
-
-    def __init__(self, max_frame: int = DEFAULT_MAX_FRAME) -> None:
-        if max_frame < 0:
-            raise ValueError("max_frame must be >= 0")
-        self.max_frame = max_frame
-        self._buf = bytearray()
-        self._need = -1  # body length of the frame in progress, -1 = header not complete yet
-        self.failed = False
-
-    @property
-    def buffered(self) -> int:
-        """Bytes received but not yet returned as a frame."""
-        return len(self._buf)
-
-    @property
-    def in_frame(self) -> bool:
-        """True while part of a frame (header or body) has been received."""
-        return bool(self._buf)
-
-    def feed(self, data: bytes) -> list[bytes]:
-        """Add ``data``; return the payloads completed by it, in order."""
-        if self.failed:
-            raise FrameTooLarge(-1, self.max_frame)
-        buf = self._buf
-        buf += data
-        out: list[bytes] = []
-        while True:
-            if self._need < 0:
-                if len(buf) < 4:
-                    return out
-                (n,) = _HEADER.unpack_from(buf)
-                if n > self.max_frame:
-                    self.failed = True
-                    buf.clear()
-                    raise FrameTooLarge(n, self.max_frame)
-                del buf[:4]
-                self._need = n
-            n = self._need
-            if len(buf) < n:
-                return out
-            out.append(bytes(buf[:n]))
-            del buf[:n]
-            self._need = -1
-
 
 # --------------------------------------------------------------------------------------------
 # Fast path: exact grammar of the server's output.
@@ -529,78 +445,3 @@ def parse_perception(payload: bytes) -> Perception:
         raise
     except (ValueError, TypeError, UnicodeError) as e:  # float()/int() on a malformed token
         raise ParseError(f"malformed value: {e}") from None
-
-
-# --------------------------------------------------------------------------------------------
-# Commands (agent -> server); each returns the S-expression text of one command
-
-_SAY_OK = _rx(r"[\x21-\x27\x2a-\x7e]{1,20}")
-_TOKEN_OK = _rx(r"[\x21-\x27\x2a-\x7e]+")
-
-
-def _num(v: float, what: str) -> str:
-    if isinstance(v, bool) or not isinstance(v, int | float):
-        raise ValueError(f"{what} must be a number, got {v!r}")
-    v = float(v)
-    if not math.isfinite(v):
-        raise ValueError(f"{what} must be finite, got {v!r}")
-    return format(v, ".6g")
-
-
-def hinge(effector: str, velocity: float, max_speed: float | None = None) -> str:
-    """``(<effector> v)``: joint velocity in rad/s, clipped to ±``max_speed`` if given."""
-    if _TOKEN_OK.fullmatch(effector) is None:
-        raise ValueError(f"bad effector name {effector!r}")
-    v = float(_num(velocity, effector))
-    if max_speed is not None:
-        v = max(-max_speed, min(max_speed, v))
-    return f"({effector} {format(v, '.6g')})"
-
-
-def hinge_velocities(velocities: Mapping[str, float], robot_type: int = 0) -> str:
-    """Hinge commands for ``{effector: rad/s}``, each clipped to that joint's max speed.
-
-    Unknown effector names or non-finite values raise ``ValueError`` (nothing is encoded).
-    """
-    specs = effector_specs(robot_type)
-    out = []
-    for name, v in velocities.items():
-        spec = specs.get(name)
-        if spec is None:
-            raise ValueError(f"no effector {name!r} on robot type {robot_type}")
-        out.append(hinge(name, v, spec.max_speed))
-    return "".join(out)
-
-
-def beam(x: float, y: float, rot_deg: float) -> str:
-    """``(beam x y rot)``: team-frame metres and degrees (only acts before kick-off / after goals)."""
-    return f"(beam {_num(x, 'beam x')} {_num(y, 'beam y')} {_num(rot_deg, 'beam rot')})"
-
-
-def say(text: str) -> str:
-    """``(say text)``: 1-20 characters of printable ASCII without space or parentheses."""
-    if not isinstance(text, str) or _SAY_OK.fullmatch(text) is None:
-        raise ValueError(
-            "say text must be 1-20 printable ASCII characters without space or parentheses, "
-            f"got {text!r}"
-        )
-    return f"(say {text})"
-
-
-def scene(robot_type: int = 0) -> str:
-    """``(scene rsg/agent/nao/nao_hetero.rsg <type>)`` for robot type 0-4."""
-    return f"(scene rsg/agent/nao/nao_hetero.rsg {check_robot_type(robot_type)})"
-
-
-def init(unum: int, team: str) -> str:
-    """``(init (unum N) (teamname T))``; unum 0 lets the server choose, team is one token."""
-    if isinstance(unum, bool) or not isinstance(unum, int) or not 0 <= unum <= 11:
-        raise ValueError(f"unum must be an int 0-11, got {unum!r}")
-    if not isinstance(team, str) or _TOKEN_OK.fullmatch(team) is None:
-        raise ValueError(f"team name must be one printable ASCII token, got {team!r}")
-    return f"(init (unum {unum}) (teamname {team}))"
-
-
-def syn() -> str:
-    """``(syn)``: end of this cycle's commands in sync mode (ignored otherwise)."""
-    return "(syn)"

@@ -1,4 +1,4 @@
-"""Immutable values of one server perception (one cycle), as parsed by :mod:`agent.comm.protocol`.
+"""Immutable values of one server perception (one cycle), as parsed by :mod:`agent.comm.parse`.
 
 Units are the server's where the name says so (``*_deg``, GYR in deg/s, vision angles in degrees);
 everything else is SI. Joint angles are kept in radians (``joints``) and as sent (``joints_deg``).

@@ -18,8 +18,9 @@ from typing import Any
 import numpy as np
 
 from agent.comm.connection import FramedSocket, open_socket
+from agent.comm.frames import DEFAULT_MAX_FRAME
+from agent.comm.parse import parse_sexprs
 from agent.comm.perception import PLAY_MODES, SExpr
-from agent.comm.protocol import DEFAULT_MAX_FRAME, parse_sexprs
 from agent.errors import ParseError, ProtocolError
 
 log = logging.getLogger(__name__)

@@ -11,9 +11,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
-from agent.comm.protocol import beam as beam_cmd
-from agent.comm.protocol import hinge
-from agent.comm.protocol import say as say_cmd
+from agent.comm.commands import beam as beam_cmd
+from agent.comm.commands import hinge
+from agent.comm.commands import say as say_cmd
 
 _EMPTY: Mapping[str, float] = MappingProxyType({})
 

@@ -20,7 +20,7 @@ def load_tsv(path: Path) -> list[tuple[str, bytes]]:
 
 
 def frame(payload: bytes) -> bytes:
-    """Length-prefixed frame (written independently of agent.comm.protocol)."""
+    """Length-prefixed frame (written independently of agent.comm.parse)."""
     return struct.pack(">I", len(payload)) + payload
 
 

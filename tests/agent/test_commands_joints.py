@@ -9,17 +9,9 @@ from pathlib import Path
 import pytest
 
 import config
-from agent.comm.protocol import (
-    beam,
-    encode_frame,
-    hinge,
-    hinge_velocities,
-    init,
-    parse_sexprs,
-    say,
-    scene,
-    syn,
-)
+from agent.comm.commands import beam, hinge, hinge_velocities, init, say, scene, syn
+from agent.comm.frames import encode_frame
+from agent.comm.parse import parse_sexprs
 from agent.model import effector_of, joint_specs
 from agent.skills.joints import JointController
 

@@ -14,7 +14,7 @@ from agent_loopback import LoopbackServer, Peer, frame, load_tsv
 
 from agent.cli import main
 from agent.comm.connection import Connection
-from agent.comm.protocol import parse_sexprs
+from agent.comm.parse import parse_sexprs
 from agent.errors import ConnectError, CycleTimeout, FrameTooLarge, HandshakeError, ServerClosed
 
 GS0 = b"(GS (sl 0) (sr 0) (t 0.00) (pm BeforeKickOff))"

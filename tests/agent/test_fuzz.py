@@ -8,8 +8,9 @@ import struct
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from agent.comm.frames import FrameReader
+from agent.comm.parse import _general, parse_perception, parse_sexprs
 from agent.comm.perception import Perception
-from agent.comm.protocol import FrameReader, _general, parse_perception, parse_sexprs
 from agent.errors import FrameTooLarge, ParseError
 
 SAMPLES = [

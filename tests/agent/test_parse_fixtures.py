@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
+from agent.comm.parse import _general, parse_perception
 from agent.comm.perception import PLAY_MODES
-from agent.comm.protocol import _general, parse_perception
 
 NUM = r"(-?[0-9.]+|-?nan|-?inf)"
 
@@ -219,7 +219,7 @@ def test_canonical_path_variants() -> None:
     """The same unusual layouts in the exact server grammar go through the canonical path."""
     from test_fuzz import SAMPLES
 
-    from agent.comm.protocol import _CANONICAL
+    from agent.comm.parse import _CANONICAL
 
     a = SAMPLES[2].replace(b" (P (team C) (id 4))", b"")
     b = SAMPLES[3].replace(b"(FRP (n lf) (c 9 9 9) (f 9 9 9))", b"")

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 from agent_loopback import LoopbackServer, Peer, frame, load_tsv
 
-from agent.comm.protocol import parse_sexprs
+from agent.comm.parse import parse_sexprs
 from agent.comm.trainer import MonitorParser, Trainer
 from agent.errors import ParseError, ProtocolError
 
