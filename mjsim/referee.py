@@ -1,12 +1,25 @@
-"""Play modes, game clock, goals and kick-offs (a subset of rcssserver3d's referee)."""
+"""The rules (a subset of rcssserver3d's referee): play modes, game clock, goals and kick-offs
+(:class:`Referee`), who may join a team (:func:`type_rule`), where robots start
+(:func:`start_spot`), where a beam puts them (:func:`beam_pose`) and who stands where it may not
+before a kick-off (:func:`kickoff_offenders`). The server carries the decisions out."""
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from mjsim.field import BALL_RADIUS, GOAL_HEIGHT, GOAL_WIDTH, HALF_LENGTH
+from mjsim.field import (
+    BALL_RADIUS,
+    CIRCLE_RADIUS,
+    FIELD_WIDTH,
+    GOAL_HEIGHT,
+    GOAL_WIDTH,
+    HALF_LENGTH,
+    HALF_WIDTH,
+)
 
 PLAY_MODES = (
     "BeforeKickOff", "KickOff_Left", "KickOff_Right", "PlayOn", "KickIn_Left", "KickIn_Right",
@@ -21,6 +34,13 @@ DROP_BALL_TIME = 15.0
 GOAL_X = HALF_LENGTH + BALL_RADIUS  # the whole ball behind the goal line
 GOAL_HALF_WIDTH = GOAL_WIDTH / 2
 BEAM_MODES = ("BeforeKickOff", "Goal_Left", "Goal_Right")
+MAX_ROBOT_TYPE_COUNT = 7
+MAX_SUM_TWO_TYPES = 9
+MIN_ROBOT_TYPES = 3
+BOX_MARGIN = 0.05  # parts' half size: body centres stand in for the bounding box
+SPOT_MARGIN = 0.8  # start spots: this far inside the goal line and the side line
+SPOT_SPACING = (0.8, 1.2)  # m between columns and rows of start spots
+BEAM_HEIGHT = 0.4  # m: the torso's height after init or a beam
 
 
 @dataclass(frozen=True)
@@ -113,3 +133,60 @@ class Referee:
     def drop_ball(self) -> None:
         """Trainer ``dropBall``: play on from where the ball is."""
         self.set_mode("PlayOn")
+
+
+def type_rule(others: Mapping[int, int], rtype: int) -> str | None:
+    """Upstream's heterogeneous-robot rule: why a robot of ``rtype`` may not join a team whose
+    other robots count ``others`` (type → number), or None when it may."""
+    mine = others.get(rtype, 0) + 1
+    if mine > MAX_ROBOT_TYPE_COUNT:
+        return f"more than {MAX_ROBOT_TYPE_COUNT} robots of type {rtype}"
+    if any(mine + n > MAX_SUM_TWO_TYPES for t, n in others.items() if t != rtype):
+        return f"type {rtype} plus another type above {MAX_SUM_TWO_TYPES}"
+    free = 11 - sum(others.values())
+    missing = max(0, MIN_ROBOT_TYPES - len(others))
+    if rtype in others and free <= missing:
+        return f"at least {MIN_ROBOT_TYPES} robot types required"
+    return None
+
+
+def start_spot(side: str, k: int) -> tuple[tuple[float, float, float], float]:
+    """Position and heading of the ``k``-th robot of a side after init: columns of spots from the
+    own goal line, rows from the left side line."""
+    dx, dy = SPOT_SPACING
+    col, row = divmod(k, int((FIELD_WIDTH - 2 * SPOT_MARGIN) // dy) + 1)
+    edge = HALF_LENGTH - SPOT_MARGIN
+    x = -edge + dx * col if side == "left" else edge + dx * col
+    return (x, HALF_WIDTH - SPOT_MARGIN - dy * row, BEAM_HEIGHT), 0.0 if side == "left" else math.pi
+
+
+def beam_pose(side: str, x: float, y: float, rot_deg: float) -> tuple[tuple[float, float, float], float]:
+    """Where ``(beam x y rot)`` of a robot of ``side`` puts it (field frame): inside the own
+    half, the right team's frame turned by 180°."""
+    x = min(max(x, -HALF_LENGTH), 0.0)
+    y = min(max(y, -HALF_WIDTH), HALF_WIDTH)
+    heading = math.radians(rot_deg)
+    if side == "right":
+        x, y, heading = -x, -y, heading + math.pi
+    return (x, y, BEAM_HEIGHT), heading
+
+
+def kickoff_offenders(mode: str, parts: np.ndarray, signs: Sequence[float], starts: np.ndarray,
+                      part_signs: np.ndarray) -> np.ndarray:
+    """Which robots stand where they may not before or at a kick-off: in the opponents' half
+    (any part), and at a kick-off the non-kicking team also in the centre circle, while the
+    kicking team may be in the circle. ``parts``: the parts' positions (robot after robot, robot i
+    from ``starts[i]``); ``signs``: -1 for the left team, +1 for the right (own half: sign·x > 0);
+    ``part_signs``: the signs repeated for each part. A bool per robot; none outside those modes."""
+    n = len(signs)
+    if mode not in ("BeforeKickOff", "KickOff_Left", "KickOff_Right") or n == 0:
+        return np.zeros(n, dtype=bool)
+    into_opp = np.logical_or.reduceat(part_signs * parts[:, 0] < BOX_MARGIN, starts)
+    if mode == "BeforeKickOff":
+        return into_opp
+    r = np.hypot(parts[:, 0], parts[:, 1])
+    inside = np.logical_and.reduceat(r < CIRCLE_RADIUS - BOX_MARGIN, starts)
+    near = np.logical_or.reduceat(r < CIRCLE_RADIUS + BOX_MARGIN, starts)
+    kicking = -1.0 if mode == "KickOff_Left" else 1.0
+    kicks = np.array([s == kicking for s in signs])
+    return np.where(kicks, into_opp & ~inside, into_opp | near)

@@ -31,8 +31,8 @@ import numpy as np
 
 from mjsim import monitor as mon
 from mjsim import perceptors as pc
-from mjsim.field import BALL_RADIUS, CIRCLE_RADIUS, HALF_LENGTH, HALF_WIDTH, OFFSIDE_X
-from mjsim.referee import BEAM_MODES, Referee
+from mjsim.field import BALL_RADIUS, OFFSIDE_X
+from mjsim.referee import BEAM_MODES, Referee, beam_pose, kickoff_offenders, start_spot, type_rule
 from mjsim.render import FrameWriter
 from mjsim.sexp import MAX_FRAME, FrameError, Sexp, atof, find, finite, frame, parse, unframe
 from mjsim.world import CYCLE, Pose, World
@@ -102,13 +102,7 @@ SCENE_FILES = ("rsg/agent/nao/nao_hetero.rsg", "rsg/agent/nao/nao.rsg")
 #: first perception on (determinism).
 SYNC_GRACE_PERCEPTS = 1
 MONITOR_INTERVAL = 2
-MAX_ROBOT_TYPE_COUNT = 7
-MAX_SUM_TWO_TYPES = 9
-MIN_ROBOT_TYPES = 3
-BOX_MARGIN = 0.05  # parts' half size: body centres stand in for the bounding box
-_KICKING = {"KickOff_Left": "left", "KickOff_Right": "right"}
 _KICKOFF_MODES = ("KickOff_Left", "KickOff_Right")
-_any = np.logical_or.reduce
 
 
 @dataclass(frozen=True)
@@ -292,7 +286,7 @@ class Server:
         self._pending = False  # some agent has a pending scene, init or beam
         #: bumped whenever an agent's robot or side changes (and the world's body ids with it)
         self._roster = 0
-        self._sides: tuple[int, list[float], np.ndarray, list[int], np.ndarray, np.ndarray] | None = None
+        self._sides: tuple[int, list[_Agent], list[float], np.ndarray, np.ndarray, np.ndarray] | None = None
         self._killed = False
         self._frames = None
         if render_dir:
@@ -663,36 +657,20 @@ class Server:
             return refuse("uniform number out of 1..11")
         if unum in taken:
             return refuse("uniform number taken")
-        why = self._type_rule(team, a)
+        others: dict[int, int] = {}
+        for b in self._agents:
+            if b.team == team and b is not a:
+                others[b.rtype] = others.get(b.rtype, 0) + 1
+        why = type_rule(others, a.rtype)
         if why:
             return refuse(why)
         a.team, a.side, a.unum, a.report_unum = team, side, unum, True
         self._roster += 1
-        k = self._spots[side]
+        pos, heading = start_spot(side, self._spots[side])
         self._spots[side] += 1
-        col, row = divmod(k, int((20.0 - 1.6) // 1.2) + 1)
-        x = -14.2 + 0.8 * col if side == "left" else 14.2 + 0.8 * col
-        y = 9.2 - 1.2 * row
-        w.place(a.key, (x, y, 0.4), 0.0 if side == "left" else math.pi)  # type: ignore[arg-type]
+        w.place(a.key, pos, heading)  # type: ignore[arg-type]
         self._structure_changed = True
         log.info("agent %d is %s %d (%s)", a.index, team, unum, side)
-
-    def _type_rule(self, team: str, a: _Agent) -> str | None:
-        """Upstream's heterogeneous-robot rule for a team, or None when ``a`` may join."""
-        counts: dict[int, int] = {}
-        for b in self._agents:
-            if b.team == team and b is not a:
-                counts[b.rtype] = counts.get(b.rtype, 0) + 1
-        mine = counts.get(a.rtype, 0) + 1
-        if mine > MAX_ROBOT_TYPE_COUNT:
-            return f"more than {MAX_ROBOT_TYPE_COUNT} robots of type {a.rtype}"
-        if any(mine + n > MAX_SUM_TWO_TYPES for t, n in counts.items() if t != a.rtype):
-            return f"type {a.rtype} plus another type above {MAX_SUM_TWO_TYPES}"
-        free = 11 - sum(counts.values())
-        missing = max(0, MIN_ROBOT_TYPES - len(counts))
-        if a.rtype in counts and free <= missing:
-            return f"at least {MIN_ROBOT_TYPES} robot types required"
-        return None
 
     def _beam(self, a: _Agent, x: float, y: float, rot: float) -> None:
         if self.referee.play_mode not in BEAM_MODES or not finite(x, y, rot):
@@ -701,73 +679,44 @@ class Server:
             x += self.rng.uniform(-BEAM_NOISE_XY, BEAM_NOISE_XY)
             y += self.rng.uniform(-BEAM_NOISE_XY, BEAM_NOISE_XY)
             rot += self.rng.uniform(-BEAM_NOISE_ANGLE, BEAM_NOISE_ANGLE)
-        x = min(max(x, -HALF_LENGTH), 0.0)
-        y = min(max(y, -HALF_WIDTH), HALF_WIDTH)
-        heading = math.radians(rot)
-        if a.side == "right":
-            x, y, heading = -x, -y, heading + math.pi
-        self.world.place(a.key, (x, y, 0.4), heading)  # type: ignore[arg-type]
+        pos, heading = beam_pose(a.side or "left", x, y, rot)
+        self.world.place(a.key, pos, heading)  # type: ignore[arg-type]
 
     def _ball_touched(self) -> bool:
         return self.world.ball_touched()
 
     def _enforce_positions(self) -> None:
-        """Before kick-off and at a kick-off robots stay out of the opponents' half (and the
-        non-kicking team out of the centre circle); offenders go to x = -/+OFFSIDE_X, y kept."""
+        """Carry out the kick-off position rule (:func:`referee.kickoff_offenders`): offenders go
+        to x = -/+OFFSIDE_X, y kept."""
         mode = self.referee.play_mode
         if mode not in ("BeforeKickOff", "KickOff_Left", "KickOff_Right"):
             return
-        w = self.world
-        kicking = _KICKING.get(mode)
-        if not self._any_offender(kicking):
+        agents, signs, ids, starts, rep = self._roster_parts()
+        if not agents:
             return
-        for a in self._agents:
-            if a.key is None or a.side is None:
-                continue
-            pts = w.data.xpos[w.part_ids(a.key)]
-            sign = -1.0 if a.side == "left" else 1.0  # own half: sign * x > 0
-            into_opp = bool(np.any(sign * pts[:, 0] < BOX_MARGIN))
-            r = np.hypot(pts[:, 0], pts[:, 1])
-            if kicking is None:
-                bad = into_opp
-            elif kicking == a.side:
-                bad = into_opp and not bool(np.all(r < CIRCLE_RADIUS - BOX_MARGIN))
-            else:
-                bad = into_opp or bool(np.any(r < CIRCLE_RADIUS + BOX_MARGIN))
-            if bad:
+        w = self.world
+        bad = kickoff_offenders(mode, w.data.xpos[ids], signs, starts, rep)
+        if not bad.any():
+            return
+        for a, sign, off in zip(agents, signs, bad, strict=True):
+            if off:
                 t = w.torso_pose(a.key).pos
                 w.place(a.key, (sign * OFFSIDE_X, float(t[1]), float(t[2])), None)
 
-    def _any_offender(self, kicking: str | None) -> bool:
-        """Whether ``_enforce_positions`` would move anybody, for every robot at once (the
-        same comparisons; the moves themselves are done one by one as before)."""
-        w = self.world
-        sides = self._sides
-        if sides is None or sides[0] != self._roster:
-            keys, signs = [], []
-            for a in self._agents:
-                if a.key is not None and a.side is not None:
-                    keys.append(a.key)
-                    signs.append(-1.0 if a.side == "left" else 1.0)
-            if keys:
-                ids, counts, starts = w.parts_of(tuple(keys))
+    def _roster_parts(self) -> tuple[list[_Agent], list[float], np.ndarray, np.ndarray, np.ndarray]:
+        """Robots on a team, their side signs (-1 left, +1 right), their parts' body ids, each
+        robot's first part and the signs per part; cached per roster."""
+        cached = self._sides
+        if cached is None or cached[0] != self._roster:
+            agents = [a for a in self._agents if a.key is not None and a.side is not None]
+            signs = [-1.0 if a.side == "left" else 1.0 for a in agents]
+            if agents:
+                ids, counts, starts = self.world.parts_of(tuple(a.key for a in agents))  # type: ignore[misc]
                 rep = np.repeat(signs, counts)
             else:
-                ids, counts, starts, rep = np.zeros(0, dtype=int), [], np.zeros(0, dtype=int), None
-            sides = self._sides = (self._roster, signs, ids, counts, starts, rep)
-        _, signs, ids, counts, starts, rep = sides
-        if rep is None:
-            return False
-        if kicking is None:
-            return bool(_any(rep * w.data.xpos[ids, 0] < BOX_MARGIN))
-        pts = w.data.xpos[ids]
-        into = rep * pts[:, 0] < BOX_MARGIN
-        into_opp = np.logical_or.reduceat(into, starts)
-        r = np.hypot(pts[:, 0], pts[:, 1])
-        inside = np.logical_and.reduceat(r < CIRCLE_RADIUS - BOX_MARGIN, starts)
-        near = np.logical_or.reduceat(r < CIRCLE_RADIUS + BOX_MARGIN, starts)
-        kicks = np.array([s == (-1.0 if kicking == "left" else 1.0) for s in signs])
-        return bool(np.where(kicks, into_opp & ~inside, into_opp | near).any())
+                ids, starts, rep = np.zeros(0, dtype=int), np.zeros(0, dtype=int), np.zeros(0)
+            cached = self._sides = (self._roster, agents, signs, ids, starts, rep)
+        return cached[1:]  # type: ignore[return-value]
 
     # ------------------------------------------------------------------ the cycle
     @staticmethod
