@@ -14,9 +14,12 @@ Python API (port 0 picks a free port)::
 The monitor port streams the same header and RSG/RDS scene graph as the real server (torso
 and ball poses as SLT matrices, see ``mjsim.monitor``) and accepts the trainer commands.
 
-Modules: ``robot`` (MJCF of the NAO from ``config.nao_model()``), ``world`` (field, ball,
-physics), ``perceptors`` (perception messages, vision), ``referee`` (play modes, goals),
-``monitor`` (scene graph), ``server`` (sockets, cycle, sync mode, trainer), ``cli``.
+Modules: ``field`` (sizes, landmarks and lines from ``config/field.toml``, shared with the
+agent), ``robot`` (MJCF of the NAO from ``config.nao_model()``), ``world`` (ball, robots,
+physics), ``perceptors`` (perception messages, vision), ``referee`` (the rules: play modes, goals,
+robot types, start spots, beams, kick-off positions), ``monitor`` (scene graph), ``server``
+(sockets, dispatch, the cycle, sync mode, trainer commands; carries out the referee's
+decisions), ``sexp`` (framing and S-expressions), ``render`` (PNG frames), ``cli``.
 """
 
 from mjsim.server import RobotTruth, Server, ServerHandle, Snapshot, start_server

@@ -84,24 +84,6 @@ class FootForce:
     force: np.ndarray
 
 
-def _rows(arr: np.ndarray, ranges: list[np.ndarray]) -> np.ndarray | None:
-    """A writable view of 1-D ``arr`` with one row per index array in ``ranges`` when each is
-    a run of consecutive indices, all of one length and equally spaced; else None."""
-    if not ranges:
-        return None
-    n = len(ranges[0])
-    starts = []
-    for idx in ranges:
-        if len(idx) != n or n == 0 or not (np.diff(idx) == 1).all():
-            return None
-        starts.append(int(idx[0]))
-    step = starts[1] - starts[0] if len(starts) > 1 else n
-    if step < n or any(b != starts[0] + k * step for k, b in enumerate(starts)):
-        return None
-    return np.lib.stride_tricks.as_strided(arr[starts[0] :], shape=(len(starts), n),
-                                           strides=(step * arr.itemsize, arr.itemsize))
-
-
 class _RobotState:
     """Per-robot mutable data that survives model recompiles."""
 
@@ -312,20 +294,8 @@ class World:
         self._root_v = np.array([[r.root_d, r.root_d + 1, r.root_d + 2] for r in robots],
                                 dtype=int).reshape(-1, 3)
         self._torso = np.array([r.body_ids["torso"] for r in robots], dtype=int)
-        # robots laid out alike (the same joint count, equally spaced in the model): strided
-        # views of the joint, motor and root entries instead of gathers and scatters each cycle
-        self._q_view = _rows(d.qpos, [r.qadr for r in robots])
-        self._v_view = _rows(d.qvel, [r.vadr for r in robots])
-        self._vq_view = _rows(d.qpos, [r.vqadr for r in robots])
-        self._root_view = _rows(d.qvel, [r.root_d + np.arange(3) for r in robots])
-        self._rot_t = None  # torso rotations, transposed
-        t = self._torso.tolist()
-        step = t[1] - t[0] if len(t) > 1 else 1
-        if t and step > 0 and all(y - x == step for x, y in zip(t[:-1], t[1:], strict=True)):
-            self._rot_t = d.xmat[t[0] : t[-1] + 1 : step].reshape(-1, 3, 3).transpose(0, 2, 1)
-        shape = (-1,) if self._q_view is None else self._q_view.shape
-        self._t2, self._r2 = self._targets.reshape(shape), self._qref.reshape(shape)
-        self._low2, self._high2 = self._low.reshape(shape), self._high.reshape(shape)
+        # (strided views instead of the gathers below, for robots laid out alike, saved 2-30 % of
+        # that work and at most 3 % of a step when measured for issue #11: not kept)
         self._acc3 = self._acc[:, :, None]
         self._ref_reset = not all(r.ref_ok for r in robots)
         self._all_prev = all(r.has_prev for r in robots)
@@ -546,21 +516,14 @@ class World:
                     r.qref[:] = qpos[r.qadr]
                     r.ref_ok = True
             self._ref_reset = False
-        q = qpos[self._qadr] if self._q_view is None else self._q_view
-        cmd = self._t2 + HOLD_GAIN * (self._r2 - q)
-        if self._v_view is None:
-            self.data.qvel[self._vadr] = cmd.reshape(-1)
-        else:
-            self._v_view[...] = cmd
-        if self._vq_view is None:
-            qpos[self._vqadr] = 0.0
-        else:
-            self._vq_view[...] = 0.0
+        q = qpos[self._qadr]
+        self.data.qvel[self._vadr] = self._targets + HOLD_GAIN * (self._qref - q)
+        qpos[self._vqadr] = 0.0
 
     def _advance_refs(self) -> None:
-        q = self.data.qpos[self._qadr] if self._q_view is None else self._q_view
-        ref = self._r2 + self._t2 * CYCLE
-        _clip(_clip(ref, q - HOLD_SLACK, q + HOLD_SLACK), self._low2, self._high2, out=self._r2)
+        q = self.data.qpos[self._qadr]
+        ref = self._qref + self._targets * CYCLE
+        _clip(_clip(ref, q - HOLD_SLACK, q + HOLD_SLACK), self._low, self._high, out=self._qref)
 
     def _update_acc(self) -> None:
         """ACC of every robot from the velocity change of the previous step (one 3x3
@@ -568,11 +531,9 @@ class World:
         if not self._robots:
             return
         d = self.data
-        v = d.qvel[self._root_v] if self._root_view is None else self._root_view
+        v = d.qvel[self._root_v]
         a = (v - self._prev) / CYCLE + _GRAVITY_UP
-        rot_t = self._rot_t
-        if rot_t is None:
-            rot_t = d.xmat[self._torso].reshape(-1, 3, 3).transpose(0, 2, 1)
+        rot_t = d.xmat[self._torso].reshape(-1, 3, 3).transpose(0, 2, 1)
         np.matmul(rot_t, a[:, :, None], out=self._acc3)
         if not self._all_prev:
             for k, r in enumerate(self._robots.values()):
