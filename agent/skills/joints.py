@@ -12,6 +12,11 @@ from agent.skills.action import Action
 log = logging.getLogger(__name__)
 
 
+def p_velocity(spec: JointSpec, target: float, angle: float, gain: float) -> float:
+    """The P law of every joint command: ``gain * (clip(target) - angle)`` (rad/s, unclipped)."""
+    return gain * (spec.clip_angle(target) - angle)
+
+
 class JointController:
     """P law ``v = gain * (clip(target) - angle)``, clipped to each joint's max speed.
 
@@ -65,8 +70,7 @@ class JointController:
                 )
                 out[spec.effector] = 0.0
                 continue
-            v = k * (spec.clip_angle(target) - angle)  # type: ignore[operator]
-            out[spec.effector] = spec.clip_speed(v)
+            out[spec.effector] = spec.clip_speed(p_velocity(spec, target, angle, k))  # type: ignore[arg-type]
         return out
 
     def action(

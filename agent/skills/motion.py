@@ -15,7 +15,7 @@ import math
 from collections.abc import Mapping
 
 from agent.skills.action import Action
-from agent.skills.joints import JointController
+from agent.skills.joints import JointController, p_velocity
 
 CYCLE = 0.02
 log = logging.getLogger(__name__)
@@ -70,9 +70,8 @@ class Servo:
                 log.warning("holding %s: target %r, angle %r (not finite)", name, t, q)
                 v = 0.0
             else:
-                T = spec.clip_angle(t)
                 predicted = q + self._sent.get(name, 0.0) * CYCLE
-                v = g * (T - predicted) + k_ff * (T - spec.clip_angle(t0))
+                v = p_velocity(spec, t, predicted, g) + k_ff * (spec.clip_angle(t) - spec.clip_angle(t0))
                 if extra is not None:
                     dv = extra.get(name, 0.0)
                     v += dv if math.isfinite(dv) else 0.0
