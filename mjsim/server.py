@@ -11,16 +11,15 @@ One thread runs the loop below, as upstream's single-threaded server does:
 5. build the perceptions; every 2nd cycle a monitor message.
 
 So a command sent in reply to perception N first shows in perception N+2, as measured on
-rcssserver3d 0.7.3.
+rcssserver3d 0.7.3. The sockets live in :mod:`mjsim.transport`, the agents' usual command frame
+is split by :mod:`mjsim.commands`, the rules are decided by :mod:`mjsim.referee`; the server
+dispatches commands, carries out the referee's decisions and sends percepts and monitor data.
 """
 
 from __future__ import annotations
 
 import logging
 import math
-import re
-import select
-import selectors
 import socket
 import struct
 import threading
@@ -31,69 +30,15 @@ import numpy as np
 
 from mjsim import monitor as mon
 from mjsim import perceptors as pc
+from mjsim.commands import flat_commands
 from mjsim.field import BALL_RADIUS, OFFSIDE_X
 from mjsim.referee import BEAM_MODES, Referee, beam_pose, kickoff_offenders, start_spot, type_rule
 from mjsim.render import FrameWriter
-from mjsim.sexp import MAX_FRAME, FrameError, Sexp, atof, find, finite, frame, parse, unframe
+from mjsim.sexp import MAX_FRAME, FrameError, Sexp, atof, find, finite, parse, unframe
+from mjsim.transport import Client, Poller
 from mjsim.world import CYCLE, Pose, World
 
 log = logging.getLogger("mjsim")
-
-#: Frames made only of flat commands ``(name [arg])`` (the usual per-cycle agent message)
-#: take a fast path: every parenthesis pair matched by _FLAT_CMD (so there is no nesting).
-#: Measured on 22 hinges + syn (issue #11): it saves 62 % of the general path (parse and
-#: per-command dispatch); its str split of the canonical "(a 1)(b 2)" saves 25 % of the regex.
-_FLAT_CMD = re.compile(r"\(([^()\s]+)(?:[ \t]+([^()\s]+))?[ \t]*\)")
-
-
-_Flat = tuple[list[tuple[int, float]], list[tuple[str, str]], bool]
-
-
-def _flat(text: str, index: dict[str, int]) -> _Flat | None:
-    """A frame of flat commands: (hinge commands as (joint index, finite value), the other
-    commands as (name, argument or ""), whether (syn) was among them), or None for anything
-    else (nested or malformed expressions). The commands are those of ``_FLAT_CMD.findall``
-    when it matches every parenthesis; ``index`` maps effector names to joint indices."""
-    n = text.count("(")
-    if n != text.count(")"):
-        return None
-    if text.isprintable() and text[:1] == "(" and text[-1:] == ")":
-        # the canonical form "(a 1)(b 2)(syn)": split it (a printable text has no
-        # whitespace but plain spaces; a single one between name and argument)
-        pieces = text[1:-1].split(")(")
-        if len(pieces) == n:
-            cmds = []
-            for piece in pieces:
-                name, sep, arg = piece.partition(" ")
-                if not name or " " in arg or (sep and not arg):
-                    break
-                cmds.append((name, arg))
-            else:
-                return _sort_flat(cmds, index)
-    cmds = _FLAT_CMD.findall(text)
-    return _sort_flat(cmds, index) if len(cmds) == n else None
-
-
-def _sort_flat(cmds: list[tuple[str, str]], index: dict[str, int]) -> _Flat:
-    isfinite = math.isfinite
-    vels: list[tuple[int, float]] = []
-    others: list[tuple[str, str]] = []
-    syn = False
-    for name, arg in cmds:
-        i = index.get(name) if arg else None
-        if i is not None:
-            try:
-                v = float(arg)
-            except ValueError:
-                v = atof(arg)
-            if isfinite(v):
-                vels.append((i, v))
-        elif name == "syn":
-            syn = True
-        else:
-            others.append((name, arg))
-    return vels, others, syn
-
 
 BEAM_NOISE_XY = 0.05
 BEAM_NOISE_ANGLE = 10.0
@@ -138,98 +83,7 @@ class Snapshot:
     robots: tuple[RobotTruth, ...]
 
 
-class _Poller:
-    """Which sockets are readable: epoll directly where there is one (less work per call than
-    ``selectors``), else the platform's default selector."""
-
-    def __init__(self) -> None:
-        self._ep = select.epoll() if hasattr(select, "epoll") else None
-        self._sel = None if self._ep is not None else selectors.DefaultSelector()
-        self._data: dict[int, object] = {}
-
-    def register(self, sock: socket.socket, data: object) -> None:
-        if self._ep is not None:
-            fd = sock.fileno()
-            self._ep.register(fd, select.EPOLLIN)
-            self._data[fd] = data
-        else:
-            assert self._sel is not None
-            self._sel.register(sock, selectors.EVENT_READ, data)
-
-    def unregister(self, sock: socket.socket) -> None:
-        """Forget ``sock`` (before closing it); KeyError/ValueError when it is not known."""
-        if self._ep is not None:
-            fd = sock.fileno()
-            del self._data[fd]
-            try:
-                self._ep.unregister(fd)
-            except OSError as e:
-                raise ValueError(str(e)) from e
-        else:
-            assert self._sel is not None
-            self._sel.unregister(sock)
-
-    def ready(self, timeout: float) -> list[object]:
-        """The data of every readable socket (waits at most ``timeout`` seconds)."""
-        if self._ep is not None:
-            data = self._data
-            return [data[fd] for fd, _ in self._ep.poll(max(timeout, 0.0)) if fd in data]
-        assert self._sel is not None
-        return [key.data for key, _ in self._sel.select(timeout)]
-
-    def close(self) -> None:
-        if self._ep is not None:
-            self._ep.close()
-        elif self._sel is not None:
-            self._sel.close()
-
-
-class _Client:
-    """One TCP connection (agent or monitor)."""
-
-    def __init__(self, sock: socket.socket, index: int) -> None:
-        self.sock = sock
-        self.index = index
-        self.inbuf = bytearray()
-        self.outbuf = bytearray()
-        self.closed = False
-
-    def queue(self, payload: str, skip_if_busy: bool = True) -> bool:
-        """Queue one message; a slow reader skips whole messages (never cut) unless
-        ``skip_if_busy`` is False (sync mode: every perception must arrive)."""
-        if self.closed:
-            return False
-        if self.outbuf:
-            if skip_if_busy:
-                return False
-            self.outbuf += frame(payload)
-            return True
-        # nothing queued: send at once, keep what the socket does not take
-        data = frame(payload)
-        try:
-            n = self.sock.send(data)
-        except (BlockingIOError, InterruptedError):
-            n = 0
-        except OSError:
-            self.closed = True
-            return True
-        if n < len(data):
-            self.outbuf += data[n:]
-        return True
-
-    def flush(self) -> None:
-        if self.closed or not self.outbuf:
-            return
-        try:
-            n = self.sock.send(self.outbuf)
-            del self.outbuf[:n]
-        except (BlockingIOError, InterruptedError):
-            pass
-        except OSError:
-            self.closed = True
-
-
-class _Agent(_Client):
+class _Agent(Client):
     """An agent connection and its robot."""
 
     def __init__(self, sock: socket.socket, index: int, seed: int) -> None:
@@ -273,9 +127,9 @@ class Server:
         self.referee = Referee()
         self.lock = threading.RLock()
         self._stop = threading.Event()
-        self._sel = _Poller()
+        self._sel = Poller()
         self._agents: list[_Agent] = []
-        self._monitors: list[_Client] = []
+        self._monitors: list[Client] = []
         self._conn_index = 0
         self._cycle = 0
         self._teams: list[str] = []
@@ -331,11 +185,11 @@ class Server:
             sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
             self._conn_index += 1
             if kind == "agent":
-                c: _Client = _Agent(sock, self._conn_index, self.seed)
+                c: Client = _Agent(sock, self._conn_index, self.seed)
                 self._agents.append(c)  # type: ignore[arg-type]
                 log.info("agent %d connected from %s", c.index, addr)
             else:
-                c = _Client(sock, self._conn_index)
+                c = Client(sock, self._conn_index)
                 self._monitors.append(c)
                 self._encoders[c.index] = mon.SceneEncoder()
                 self._send_monitor_initial(c)
@@ -352,7 +206,7 @@ class Server:
             else:
                 self._read(data)
 
-    def _read(self, c: _Client) -> None:
+    def _read(self, c: Client) -> None:
         if c.closed:
             return
         try:
@@ -399,7 +253,7 @@ class Server:
     def _flat_frame(self, a: _Agent, text: str) -> bool:
         """Carry out a frame made only of flat commands ``(name [arg])``, the usual per-cycle
         message; False (and nothing done) for any other frame."""
-        cmds = _flat(text, a.effector_index)
+        cmds = flat_commands(text, a.effector_index)
         if cmds is None:
             return False
         self._flat_apply(a, *cmds)
@@ -429,7 +283,7 @@ class Server:
             self._monitors.remove(m)
             self._encoders.pop(m.index, None)
 
-    def _close(self, c: _Client) -> None:
+    def _close(self, c: Client) -> None:
         try:
             self._sel.unregister(c.sock)
         except (KeyError, ValueError):
@@ -833,7 +687,7 @@ class Server:
                   for a in self._agents if a.key is not None]
         return ball, robots
 
-    def _send_monitor_initial(self, m: _Client) -> None:
+    def _send_monitor_initial(self, m: Client) -> None:
         ref = self.referee
         t = self._teams
         hdr = mon.header(ref.game_time, t[0] if t else None, t[1] if len(t) > 1 else None,
