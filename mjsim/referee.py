@@ -181,7 +181,10 @@ def kickoff_offenders(mode: str, parts: np.ndarray, signs: Sequence[float], star
     n = len(signs)
     if mode not in ("BeforeKickOff", "KickOff_Left", "KickOff_Right") or n == 0:
         return np.zeros(n, dtype=bool)
-    into_opp = np.logical_or.reduceat(part_signs * parts[:, 0] < BOX_MARGIN, starts)
+    into = part_signs * parts[:, 0] < BOX_MARGIN
+    if not into.any():  # the usual case: everybody in the own half
+        return np.zeros(n, dtype=bool)
+    into_opp = np.logical_or.reduceat(into, starts)
     if mode == "BeforeKickOff":
         return into_opp
     r = np.hypot(parts[:, 0], parts[:, 1])
