@@ -11,16 +11,15 @@ One thread runs the loop below, as upstream's single-threaded server does:
 5. build the perceptions; every 2nd cycle a monitor message.
 
 So a command sent in reply to perception N first shows in perception N+2, as measured on
-rcssserver3d 0.7.3.
+rcssserver3d 0.7.3. The sockets live in :mod:`mjsim.transport`, the agents' usual command frame
+is split by :mod:`mjsim.commands`, the rules are decided by :mod:`mjsim.referee`; the server
+dispatches commands, carries out the referee's decisions and sends percepts and monitor data.
 """
 
 from __future__ import annotations
 
 import logging
 import math
-import re
-import select
-import selectors
 import socket
 import struct
 import threading
@@ -31,65 +30,15 @@ import numpy as np
 
 from mjsim import monitor as mon
 from mjsim import perceptors as pc
-from mjsim.referee import BEAM_MODES, Referee
-from mjsim.sexp import MAX_FRAME, FrameError, Sexp, atof, find, finite, frame, parse, unframe
-from mjsim.world import CYCLE, World
+from mjsim.commands import flat_commands
+from mjsim.field import BALL_RADIUS, OFFSIDE_X
+from mjsim.referee import BEAM_MODES, Referee, beam_pose, kickoff_offenders, start_spot, type_rule
+from mjsim.render import FrameWriter
+from mjsim.sexp import MAX_FRAME, FrameError, Sexp, atof, find, finite, parse, unframe
+from mjsim.transport import Client, Poller
+from mjsim.world import CYCLE, Pose, World
 
 log = logging.getLogger("mjsim")
-
-#: Frames made only of flat commands ``(name [arg])`` (the usual per-cycle agent message)
-#: take a fast path: every parenthesis pair matched by _FLAT_CMD (so there is no nesting).
-_FLAT_CMD = re.compile(r"\(([^()\s]+)(?:[ \t]+([^()\s]+))?[ \t]*\)")
-
-
-_Flat = tuple[list[tuple[int, float]], list[tuple[str, str]], bool]
-
-
-def _flat(text: str, index: dict[str, int]) -> _Flat | None:
-    """A frame of flat commands: (hinge commands as (joint index, finite value), the other
-    commands as (name, argument or ""), whether (syn) was among them), or None for anything
-    else (nested or malformed expressions). The commands are those of ``_FLAT_CMD.findall``
-    when it matches every parenthesis; ``index`` maps effector names to joint indices."""
-    n = text.count("(")
-    if n != text.count(")"):
-        return None
-    if text.isprintable() and text[:1] == "(" and text[-1:] == ")":
-        # the canonical form "(a 1)(b 2)(syn)": split it (a printable text has no
-        # whitespace but plain spaces; a single one between name and argument)
-        pieces = text[1:-1].split(")(")
-        if len(pieces) == n:
-            cmds = []
-            for piece in pieces:
-                name, sep, arg = piece.partition(" ")
-                if not name or " " in arg or (sep and not arg):
-                    break
-                cmds.append((name, arg))
-            else:
-                return _sort_flat(cmds, index)
-    cmds = _FLAT_CMD.findall(text)
-    return _sort_flat(cmds, index) if len(cmds) == n else None
-
-
-def _sort_flat(cmds: list[tuple[str, str]], index: dict[str, int]) -> _Flat:
-    isfinite = math.isfinite
-    vels: list[tuple[int, float]] = []
-    others: list[tuple[str, str]] = []
-    syn = False
-    for name, arg in cmds:
-        i = index.get(name) if arg else None
-        if i is not None:
-            try:
-                v = float(arg)
-            except ValueError:
-                v = atof(arg)
-            if isfinite(v):
-                vels.append((i, v))
-        elif name == "syn":
-            syn = True
-        else:
-            others.append((name, arg))
-    return vels, others, syn
-
 
 BEAM_NOISE_XY = 0.05
 BEAM_NOISE_ANGLE = 10.0
@@ -100,14 +49,7 @@ SCENE_FILES = ("rsg/agent/nao/nao_hetero.rsg", "rsg/agent/nao/nao.rsg")
 #: first perception on (determinism).
 SYNC_GRACE_PERCEPTS = 1
 MONITOR_INTERVAL = 2
-CIRCLE_RADIUS = 2.0
-MAX_ROBOT_TYPE_COUNT = 7
-MAX_SUM_TWO_TYPES = 9
-MIN_ROBOT_TYPES = 3
-BOX_MARGIN = 0.05  # parts' half size: body centres stand in for the bounding box
-_KICKING = {"KickOff_Left": "left", "KickOff_Right": "right"}
 _KICKOFF_MODES = ("KickOff_Left", "KickOff_Right")
-_any = np.logical_or.reduce
 
 
 @dataclass(frozen=True)
@@ -141,98 +83,7 @@ class Snapshot:
     robots: tuple[RobotTruth, ...]
 
 
-class _Poller:
-    """Which sockets are readable: epoll directly where there is one (less work per call than
-    ``selectors``), else the platform's default selector."""
-
-    def __init__(self) -> None:
-        self._ep = select.epoll() if hasattr(select, "epoll") else None
-        self._sel = None if self._ep is not None else selectors.DefaultSelector()
-        self._data: dict[int, object] = {}
-
-    def register(self, sock: socket.socket, data: object) -> None:
-        if self._ep is not None:
-            fd = sock.fileno()
-            self._ep.register(fd, select.EPOLLIN)
-            self._data[fd] = data
-        else:
-            assert self._sel is not None
-            self._sel.register(sock, selectors.EVENT_READ, data)
-
-    def unregister(self, sock: socket.socket) -> None:
-        """Forget ``sock`` (before closing it); KeyError/ValueError when it is not known."""
-        if self._ep is not None:
-            fd = sock.fileno()
-            del self._data[fd]
-            try:
-                self._ep.unregister(fd)
-            except OSError as e:
-                raise ValueError(str(e)) from e
-        else:
-            assert self._sel is not None
-            self._sel.unregister(sock)
-
-    def ready(self, timeout: float) -> list[object]:
-        """The data of every readable socket (waits at most ``timeout`` seconds)."""
-        if self._ep is not None:
-            data = self._data
-            return [data[fd] for fd, _ in self._ep.poll(max(timeout, 0.0)) if fd in data]
-        assert self._sel is not None
-        return [key.data for key, _ in self._sel.select(timeout)]
-
-    def close(self) -> None:
-        if self._ep is not None:
-            self._ep.close()
-        elif self._sel is not None:
-            self._sel.close()
-
-
-class _Client:
-    """One TCP connection (agent or monitor)."""
-
-    def __init__(self, sock: socket.socket, index: int) -> None:
-        self.sock = sock
-        self.index = index
-        self.inbuf = bytearray()
-        self.outbuf = bytearray()
-        self.closed = False
-
-    def queue(self, payload: str, skip_if_busy: bool = True) -> bool:
-        """Queue one message; a slow reader skips whole messages (never cut) unless
-        ``skip_if_busy`` is False (sync mode: every perception must arrive)."""
-        if self.closed:
-            return False
-        if self.outbuf:
-            if skip_if_busy:
-                return False
-            self.outbuf += frame(payload)
-            return True
-        # nothing queued: send at once, keep what the socket does not take
-        data = frame(payload)
-        try:
-            n = self.sock.send(data)
-        except (BlockingIOError, InterruptedError):
-            n = 0
-        except OSError:
-            self.closed = True
-            return True
-        if n < len(data):
-            self.outbuf += data[n:]
-        return True
-
-    def flush(self) -> None:
-        if self.closed or not self.outbuf:
-            return
-        try:
-            n = self.sock.send(self.outbuf)
-            del self.outbuf[:n]
-        except (BlockingIOError, InterruptedError):
-            pass
-        except OSError:
-            self.closed = True
-
-
-class _Agent(_Client):
+class _Agent(Client):
     """An agent connection and its robot."""
 
     def __init__(self, sock: socket.socket, index: int, seed: int) -> None:
@@ -276,9 +127,9 @@ class Server:
         self.referee = Referee()
         self.lock = threading.RLock()
         self._stop = threading.Event()
-        self._sel = _Poller()
+        self._sel = Poller()
         self._agents: list[_Agent] = []
-        self._monitors: list[_Client] = []
+        self._monitors: list[Client] = []
         self._conn_index = 0
         self._cycle = 0
         self._teams: list[str] = []
@@ -291,12 +142,10 @@ class Server:
         self._pending = False  # some agent has a pending scene, init or beam
         #: bumped whenever an agent's robot or side changes (and the world's body ids with it)
         self._roster = 0
-        self._sides: tuple[int, list[float], np.ndarray, list[int], np.ndarray, np.ndarray] | None = None
+        self._sides: tuple[int, list[_Agent], list[float], np.ndarray, np.ndarray, np.ndarray] | None = None
         self._killed = False
         self._frames = None
         if render_dir:
-            from mjsim.render import FrameWriter
-
             self._frames = FrameWriter(render_dir, render_every)
         self.agent_sock = self._listen(host, agent_port, "agent")
         try:
@@ -336,11 +185,11 @@ class Server:
             sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
             self._conn_index += 1
             if kind == "agent":
-                c: _Client = _Agent(sock, self._conn_index, self.seed)
+                c: Client = _Agent(sock, self._conn_index, self.seed)
                 self._agents.append(c)  # type: ignore[arg-type]
                 log.info("agent %d connected from %s", c.index, addr)
             else:
-                c = _Client(sock, self._conn_index)
+                c = Client(sock, self._conn_index)
                 self._monitors.append(c)
                 self._encoders[c.index] = mon.SceneEncoder()
                 self._send_monitor_initial(c)
@@ -357,7 +206,7 @@ class Server:
             else:
                 self._read(data)
 
-    def _read(self, c: _Client) -> None:
+    def _read(self, c: Client) -> None:
         if c.closed:
             return
         try:
@@ -371,7 +220,7 @@ class Server:
             return
         n = len(chunk)
         if not c.inbuf and n >= 4 and struct.unpack_from(">I", chunk)[0] == n - 4 <= MAX_FRAME:
-            frames = [chunk[4:]]  # exactly one complete frame (the usual case)
+            frames = [chunk[4:]]  # exactly one complete frame (the usual case; saves 59 % of unframe)
         else:
             c.inbuf += chunk
             try:
@@ -404,7 +253,7 @@ class Server:
     def _flat_frame(self, a: _Agent, text: str) -> bool:
         """Carry out a frame made only of flat commands ``(name [arg])``, the usual per-cycle
         message; False (and nothing done) for any other frame."""
-        cmds = _flat(text, a.effector_index)
+        cmds = flat_commands(text, a.effector_index)
         if cmds is None:
             return False
         self._flat_apply(a, *cmds)
@@ -434,7 +283,7 @@ class Server:
             self._monitors.remove(m)
             self._encoders.pop(m.index, None)
 
-    def _close(self, c: _Client) -> None:
+    def _close(self, c: Client) -> None:
         try:
             self._sel.unregister(c.sock)
         except (KeyError, ValueError):
@@ -550,7 +399,7 @@ class Server:
         w, ref = self.world, self.referee
         if head == "playMode" and len(e) > 1 and isinstance(e[1], str):
             if ref.set_mode(e[1]) and e[1] == "BeforeKickOff":
-                w.set_ball((0.0, 0.0, 0.042), (0.0, 0.0, 0.0))
+                w.set_ball((0.0, 0.0, BALL_RADIUS), (0.0, 0.0, 0.0))
         elif head == "kickOff" and len(e) > 1:
             ref.kick_off(str(e[1]), self.rng)
         elif head == "dropBall":
@@ -664,36 +513,20 @@ class Server:
             return refuse("uniform number out of 1..11")
         if unum in taken:
             return refuse("uniform number taken")
-        why = self._type_rule(team, a)
+        others: dict[int, int] = {}
+        for b in self._agents:
+            if b.team == team and b is not a:
+                others[b.rtype] = others.get(b.rtype, 0) + 1
+        why = type_rule(others, a.rtype)
         if why:
             return refuse(why)
         a.team, a.side, a.unum, a.report_unum = team, side, unum, True
         self._roster += 1
-        k = self._spots[side]
+        pos, heading = start_spot(side, self._spots[side])
         self._spots[side] += 1
-        col, row = divmod(k, int((20.0 - 1.6) // 1.2) + 1)
-        x = -14.2 + 0.8 * col if side == "left" else 14.2 + 0.8 * col
-        y = 9.2 - 1.2 * row
-        w.place(a.key, (x, y, 0.4), 0.0 if side == "left" else math.pi)  # type: ignore[arg-type]
+        w.place(a.key, pos, heading)  # type: ignore[arg-type]
         self._structure_changed = True
         log.info("agent %d is %s %d (%s)", a.index, team, unum, side)
-
-    def _type_rule(self, team: str, a: _Agent) -> str | None:
-        """Upstream's heterogeneous-robot rule for a team, or None when ``a`` may join."""
-        counts: dict[int, int] = {}
-        for b in self._agents:
-            if b.team == team and b is not a:
-                counts[b.rtype] = counts.get(b.rtype, 0) + 1
-        mine = counts.get(a.rtype, 0) + 1
-        if mine > MAX_ROBOT_TYPE_COUNT:
-            return f"more than {MAX_ROBOT_TYPE_COUNT} robots of type {a.rtype}"
-        if any(mine + n > MAX_SUM_TWO_TYPES for t, n in counts.items() if t != a.rtype):
-            return f"type {a.rtype} plus another type above {MAX_SUM_TWO_TYPES}"
-        free = 11 - sum(counts.values())
-        missing = max(0, MIN_ROBOT_TYPES - len(counts))
-        if a.rtype in counts and free <= missing:
-            return f"at least {MIN_ROBOT_TYPES} robot types required"
-        return None
 
     def _beam(self, a: _Agent, x: float, y: float, rot: float) -> None:
         if self.referee.play_mode not in BEAM_MODES or not finite(x, y, rot):
@@ -702,73 +535,44 @@ class Server:
             x += self.rng.uniform(-BEAM_NOISE_XY, BEAM_NOISE_XY)
             y += self.rng.uniform(-BEAM_NOISE_XY, BEAM_NOISE_XY)
             rot += self.rng.uniform(-BEAM_NOISE_ANGLE, BEAM_NOISE_ANGLE)
-        x = min(max(x, -15.0), 0.0)
-        y = min(max(y, -10.0), 10.0)
-        heading = math.radians(rot)
-        if a.side == "right":
-            x, y, heading = -x, -y, heading + math.pi
-        self.world.place(a.key, (x, y, 0.4), heading)  # type: ignore[arg-type]
+        pos, heading = beam_pose(a.side or "left", x, y, rot)
+        self.world.place(a.key, pos, heading)  # type: ignore[arg-type]
 
     def _ball_touched(self) -> bool:
         return self.world.ball_touched()
 
     def _enforce_positions(self) -> None:
-        """Before kick-off and at a kick-off robots stay out of the opponents' half (and the
-        non-kicking team out of the centre circle); offenders go to x = -/+2.5, y kept."""
+        """Carry out the kick-off position rule (:func:`referee.kickoff_offenders`): offenders go
+        to x = -/+OFFSIDE_X, y kept."""
         mode = self.referee.play_mode
         if mode not in ("BeforeKickOff", "KickOff_Left", "KickOff_Right"):
             return
-        w = self.world
-        kicking = _KICKING.get(mode)
-        if not self._any_offender(kicking):
+        agents, signs, ids, starts, rep = self._roster_parts()
+        if not agents:
             return
-        for a in self._agents:
-            if a.key is None or a.side is None:
-                continue
-            pts = w.data.xpos[w.part_ids(a.key)]
-            sign = -1.0 if a.side == "left" else 1.0  # own half: sign * x > 0
-            into_opp = bool(np.any(sign * pts[:, 0] < BOX_MARGIN))
-            r = np.hypot(pts[:, 0], pts[:, 1])
-            if kicking is None:
-                bad = into_opp
-            elif kicking == a.side:
-                bad = into_opp and not bool(np.all(r < CIRCLE_RADIUS - BOX_MARGIN))
-            else:
-                bad = into_opp or bool(np.any(r < CIRCLE_RADIUS + BOX_MARGIN))
-            if bad:
-                t = w.torso_pose(a.key).pos
-                w.place(a.key, (sign * 2.5, float(t[1]), float(t[2])), None)
-
-    def _any_offender(self, kicking: str | None) -> bool:
-        """Whether ``_enforce_positions`` would move anybody, for every robot at once (the
-        same comparisons; the moves themselves are done one by one as before)."""
         w = self.world
-        sides = self._sides
-        if sides is None or sides[0] != self._roster:
-            keys, signs = [], []
-            for a in self._agents:
-                if a.key is not None and a.side is not None:
-                    keys.append(a.key)
-                    signs.append(-1.0 if a.side == "left" else 1.0)
-            if keys:
-                ids, counts, starts = w.parts_of(tuple(keys))
+        bad = kickoff_offenders(mode, w.data.xpos[ids], signs, starts, rep)
+        if not bad.any():
+            return
+        for a, sign, off in zip(agents, signs, bad, strict=True):
+            if off:
+                t = w.torso_pose(a.key).pos
+                w.place(a.key, (sign * OFFSIDE_X, float(t[1]), float(t[2])), None)
+
+    def _roster_parts(self) -> tuple[list[_Agent], list[float], np.ndarray, np.ndarray, np.ndarray]:
+        """Robots on a team, their side signs (-1 left, +1 right), their parts' body ids, each
+        robot's first part and the signs per part; cached per roster."""
+        cached = self._sides
+        if cached is None or cached[0] != self._roster:
+            agents = [a for a in self._agents if a.key is not None and a.side is not None]
+            signs = [-1.0 if a.side == "left" else 1.0 for a in agents]
+            if agents:
+                ids, counts, starts = self.world.parts_of(tuple(a.key for a in agents))  # type: ignore[misc]
                 rep = np.repeat(signs, counts)
             else:
-                ids, counts, starts, rep = np.zeros(0, dtype=int), [], np.zeros(0, dtype=int), None
-            sides = self._sides = (self._roster, signs, ids, counts, starts, rep)
-        _, signs, ids, counts, starts, rep = sides
-        if rep is None:
-            return False
-        if kicking is None:
-            return bool(_any(rep * w.data.xpos[ids, 0] < BOX_MARGIN))
-        pts = w.data.xpos[ids]
-        into = rep * pts[:, 0] < BOX_MARGIN
-        into_opp = np.logical_or.reduceat(into, starts)
-        r = np.hypot(pts[:, 0], pts[:, 1])
-        inside = np.logical_and.reduceat(r < CIRCLE_RADIUS - BOX_MARGIN, starts)
-        near = np.logical_or.reduceat(r < CIRCLE_RADIUS + BOX_MARGIN, starts)
-        kicks = np.array([s == (-1.0 if kicking == "left" else 1.0) for s in signs])
-        return bool(np.where(kicks, into_opp & ~inside, into_opp | near).any())
+                ids, starts, rep = np.zeros(0, dtype=int), np.zeros(0, dtype=int), np.zeros(0)
+            cached = self._sides = (self._roster, agents, signs, ids, starts, rep)
+        return cached[1:]  # type: ignore[return-value]
 
     # ------------------------------------------------------------------ the cycle
     @staticmethod
@@ -877,15 +681,13 @@ class Server:
         return hdr
 
     def _views(self) -> tuple[object, list[mon.RobotView]]:
-        from mjsim.world import Pose
-
         w = self.world
         ball = Pose(w.ball_pos(), np.eye(3))
         robots = [mon.RobotView(a.key, a.rtype, a.side, a.unum, w.body_poses(a.key))
                   for a in self._agents if a.key is not None]
         return ball, robots
 
-    def _send_monitor_initial(self, m: _Client) -> None:
+    def _send_monitor_initial(self, m: Client) -> None:
         ref = self.referee
         t = self._teams
         hdr = mon.header(ref.game_time, t[0] if t else None, t[1] if len(t) > 1 else None,

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import importlib
 import math
 import statistics
 import sys
@@ -33,24 +32,11 @@ from agent import parse_perception
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from benchutil import machine  # noqa: E402
 
-
-def _pick(name: str, *modules: str) -> Any:
-    """``name`` from the first of ``modules`` that has it (agent's modules are being regrouped)."""
-    for m in modules:
-        try:
-            return getattr(importlib.import_module(m), name)
-        except (ImportError, AttributeError):
-            continue
-    raise ImportError(f"{name} not found in {', '.join(modules)}")
-
-
-Servo = _pick("Servo", "agent.behaviour.motion", "agent.skills.motion", "agent.skills")
-WalkSession = _pick("WalkSession", "agent.behaviour.walk", "agent.skills.walk", "agent.skills")
-load_settings = _pick("load_settings", "agent.settings", "agent")
-OmniSchedule = _pick("OmniSchedule", "agent.walkrun", "agent.scenarios.walk", "agent.scenarios")
-WalkSpec = _pick("WalkSpec", "agent.walkrun", "agent.scenarios.walk", "agent.scenarios")
-make_generator = _pick("make_generator", "agent.walkrun", "agent.scenarios.walk", "agent.scenarios")
-run_walk = _pick("run_walk", "agent.walkrun", "agent.scenarios.walk", "agent.scenarios")
+from agent.scenarios.walk import OmniSchedule, WalkSpec, make_generator, run_walk  # noqa: E402
+from agent.settings import load_settings  # noqa: E402
+from agent.skills.motion import Servo  # noqa: E402
+from agent.skills.walk import WalkSession  # noqa: E402
+from agent.world import World  # noqa: E402
 
 Target = Callable[[], contextlib.AbstractContextManager[tuple[str, int, int]]]
 
@@ -100,12 +86,14 @@ def think_time(cycles: int) -> list[float]:
     spec = WalkSpec(vx=0.3, seconds=1e9)
     gen = make_generator(spec, 0, settings)
     session = WalkSession(gen, 0, Servo(0), schedule=OmniSchedule(spec, 0.0))
+    world = World(0)
     out = []
     for k in range(cycles):
         payload = msgs[k % len(msgs)]
         t0 = time.perf_counter()
         p = parse_perception(payload)
-        session.cycle(p)
+        world.update(p)
+        session.act(world).encode()
         out.append((time.perf_counter() - t0) * 1e6)
     return out[200:]  # after the settle phase: walking cycles
 

@@ -8,9 +8,10 @@ import struct
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from agent.comm.frames import FrameReader
+from agent.comm.parse import _general, parse_perception, parse_sexprs
+from agent.comm.perception import Perception
 from agent.errors import FrameTooLarge, ParseError
-from agent.perception import Perception
-from agent.protocol import _VALID, FrameReader, _fast, _general, parse_perception, parse_sexprs
 
 SAMPLES = [
     b"(time (now 0.88))(GS (sl 0) (sr 0) (t 0.00) (pm BeforeKickOff))(GYR (n torso) (rt 0.00 -0.00"
@@ -53,8 +54,6 @@ def check(data: bytes) -> None:
     except ParseError as e:  # pragma: no cover - would be a fast/general disagreement
         raise AssertionError(f"fast path accepted what the general parser rejects: {e}") from e
     assert p == slow
-    if _VALID.fullmatch(text):
-        assert _fast(text) == slow
 
 
 EXAMPLES = int(os.environ.get("FUZZ_EXAMPLES", "300"))

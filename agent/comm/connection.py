@@ -8,6 +8,12 @@ import time
 from collections import deque
 from dataclasses import dataclass
 
+from agent.comm.commands import init
+from agent.comm.commands import scene as scene_cmd
+from agent.comm.commands import syn as syn_cmd
+from agent.comm.frames import DEFAULT_MAX_FRAME, FrameReader, encode_frame
+from agent.comm.parse import parse_perception
+from agent.comm.perception import Perception
 from agent.errors import (
     ConnectError,
     CycleTimeout,
@@ -16,10 +22,6 @@ from agent.errors import (
     ParseError,
     ServerClosed,
 )
-from agent.perception import Perception
-from agent.protocol import DEFAULT_MAX_FRAME, FrameReader, encode_frame, init, parse_perception
-from agent.protocol import scene as scene_cmd
-from agent.protocol import syn as syn_cmd
 
 log = logging.getLogger(__name__)
 

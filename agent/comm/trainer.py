@@ -15,10 +15,13 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
-from agent.connection import FramedSocket, open_socket
+import numpy as np
+
+from agent.comm.connection import FramedSocket, open_socket
+from agent.comm.frames import DEFAULT_MAX_FRAME
+from agent.comm.parse import parse_sexprs
+from agent.comm.perception import PLAY_MODES, SExpr
 from agent.errors import ParseError, ProtocolError
-from agent.perception import PLAY_MODES, SExpr
-from agent.protocol import DEFAULT_MAX_FRAME, parse_sexprs
 
 log = logging.getLogger(__name__)
 
@@ -28,10 +31,8 @@ TEAMS = ("Left", "Right", "None")
 
 
 def _mul(a: Matrix, b: Matrix) -> Matrix:
-    """Column-major 4×4 product a·b."""
-    return tuple(
-        sum(a[k * 4 + r] * b[c * 4 + k] for k in range(4)) for c in range(4) for r in range(4)
-    )
+    """Column-major 4×4 product a·b (column-major a read row by row is aᵀ, and bᵀaᵀ = (ab)ᵀ)."""
+    return tuple((np.reshape(b, (4, 4)) @ np.reshape(a, (4, 4))).ravel().tolist())
 
 
 @dataclass(frozen=True, slots=True)

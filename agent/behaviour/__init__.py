@@ -1,1 +1,0 @@
-"""Behaviours: walking sessions, balance feedback, fall detection, get-up motions."""
