@@ -1,44 +1,62 @@
-# rcssserver3d 0.7.3 (SimSpark 0.3.2), built from the official upstream source on Debian with
-# Debian's ODE, run headless. Not built in CI (no Docker engine there); the tests that need a real
-# server skip unless RCSS_SERVER=host:port points at a running one, e.g. this container:
+# rcssserver3d 0.7.3 (SimSpark 0.3.2) on Debian bookworm with Debian's ODE, headless, built by
+# docker/build-rcssserver3d.sh (the same script scripts/install-rcssserver3d.sh runs on a
+# developer's machine). Works with podman (tested: podman 4.3.1 + runc) and Docker (BuildKit).
 #
-#   docker build -t rcssserver3d:0.7.3 .
-#   docker run --rm -p 3100:3100 -p 3200:3200 rcssserver3d:0.7.3            # real-time mode
-#   docker run --rm -e SYNC=1 -p 3100:3100 -p 3200:3200 rcssserver3d:0.7.3  # sync mode
-#   RCSS_SERVER=127.0.0.1:3100 python -m pytest -q
-#
+# Source, either
+#   upstream at the release tag (needs the network):
+#     podman build -t rcssserver3d:0.7.3 .
+#   or a local SimSpark tree (spark/ and rcssserver3d/ in it), as a named build context:
+#     podman build -t rcssserver3d:0.7.3 --build-arg SIMSPARK_SOURCE=local \
+#         --build-context simspark=/path/to/SimSpark .
+# Run (tini is PID 1, so SIGTERM / `podman stop` stops it at once; it listens on all interfaces):
+#   podman run --rm -p 127.0.0.1:3100:3100 -p 127.0.0.1:3200:3200 rcssserver3d:0.7.3            # real-time
+#   podman run --rm -e SYNC=1 -p 127.0.0.1:3100:3100 -p 127.0.0.1:3200:3200 rcssserver3d:0.7.3  # sync mode
+#   nao3d walk forward --server 127.0.0.1:3100
+#   RCSS_SERVER=127.0.0.1:3100 python -m pytest -q -m rcss   # the real-server tests against it
+# Other ports: -e AGENT_PORT=N -e MONITOR_PORT=M (inside the container), or map them with -p.
 # Debian bookworm ships the versions the project's fixtures were recorded with: ODE 0.16.2,
 # Boost 1.74, Ruby 3.1.
-FROM debian:bookworm-slim AS build
 
-ARG SIMSPARK_REPO=https://gitlab.com/robocup-sim/SimSpark.git
-# upstream release commit "Simspark 0.3.2 rcssserver3d 0.7.3"
-ARG SIMSPARK_REF=745f5756
+# local | upstream
+ARG SIMSPARK_SOURCE=upstream
 
+FROM debian:bookworm-slim AS deps
 RUN apt-get update && apt-get install -y --no-install-recommends \
-        ca-certificates git build-essential cmake pkg-config \
-        libode-dev libboost-dev libboost-thread-dev libboost-regex-dev libboost-system-dev \
-        ruby ruby-dev libfreetype-dev libdevil-dev libsdl1.2-dev libtinyxml-dev \
+        build-essential cmake pkg-config ca-certificates git \
+        libode-dev ruby ruby-dev libboost-dev libboost-thread-dev libboost-system-dev \
+        libboost-regex-dev libboost-date-time-dev libdevil-dev libsdl1.2-dev zlib1g-dev \
+        libfreetype-dev libgl-dev libglu1-mesa-dev \
     && rm -rf /var/lib/apt/lists/*
 
-RUN git clone "$SIMSPARK_REPO" /src && cd /src && git checkout "$SIMSPARK_REF"
+# upstream release "Merge branch 'simspark-0.3.2_rcssserver3d-0.7.3'" (2021-01-15)
+FROM deps AS source-upstream
+ARG SIMSPARK_REPO=https://gitlab.com/robocup-sim/SimSpark.git
+ARG SIMSPARK_TAG=SIMSPARK_0.3.2_RELEASE
+ARG SIMSPARK_COMMIT=e1f3c0af
+RUN git clone --depth 1 --branch "$SIMSPARK_TAG" "$SIMSPARK_REPO" /src \
+    && case "$(git -C /src rev-parse HEAD)" in "$SIMSPARK_COMMIT"*) ;; \
+         *) echo "$SIMSPARK_TAG is $(git -C /src rev-parse HEAD), not $SIMSPARK_COMMIT" >&2; exit 1 ;; esac
 
-# spark first (the engine), then the soccer server on top of it; no Qt GUI parts
-RUN cmake -S /src/spark -B /build/spark -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/opt/simspark \
-        -DRVDRAW=OFF \
-    && cmake --build /build/spark -j"$(nproc)" && cmake --install /build/spark
-RUN cmake -S /src/rcssserver3d -B /build/rcss -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/opt/simspark \
-        -DCMAKE_PREFIX_PATH=/opt/simspark -DRVDRAW=OFF \
-    && cmake --build /build/rcss -j"$(nproc)" && cmake --install /build/rcss
+FROM deps AS source-local
+COPY --from=simspark . /src
+
+FROM source-${SIMSPARK_SOURCE} AS build
+ARG JOBS=
+COPY docker/build-rcssserver3d.sh /usr/local/bin/build-rcssserver3d
+RUN BUILD_DIR=/tmp/build JOBS="${JOBS:-$(nproc)}" build-rcssserver3d /src /opt/rcssserver3d \
+    && rm -rf /tmp/build
 
 FROM debian:bookworm-slim
 RUN apt-get update && apt-get install -y --no-install-recommends \
-        libode8 libboost-thread1.74.0 libboost-regex1.74.0 libboost-system1.74.0 \
-        ruby libfreetype6 libdevil1c2 libsdl1.2debian libtinyxml2.6.2v5 \
+        tini libruby3.1 libode8 libboost-thread1.74.0 libboost-system1.74.0 \
+        libboost-regex1.74.0 libboost-date-time1.74.0 libdevil1c2 libsdl1.2debian \
+        libfreetype6 zlib1g libgl1 libglu1-mesa \
     && rm -rf /var/lib/apt/lists/*
-COPY --from=build /opt/simspark /opt/simspark
+COPY --from=build /opt/rcssserver3d /opt/rcssserver3d
 COPY docker/entrypoint.sh /usr/local/bin/rcss-entrypoint
-ENV PATH=/opt/simspark/bin:$PATH LD_LIBRARY_PATH=/opt/simspark/lib:/opt/simspark/lib/simspark:/opt/simspark/lib/rcssserver3d
-RUN chmod +x /usr/local/bin/rcss-entrypoint && ldconfig
+# fails the build if a run-time library is missing
+RUN chmod +x /usr/local/bin/rcss-entrypoint \
+    && ! ldd /opt/rcssserver3d/bin/rcssserver3d $(find /opt/rcssserver3d/lib -name '*.so') | grep "not found"
+ENV PATH=/opt/rcssserver3d/bin:$PATH
 EXPOSE 3100 3200
-ENTRYPOINT ["rcss-entrypoint"]
+ENTRYPOINT ["/usr/bin/tini", "--", "/usr/local/bin/rcss-entrypoint"]

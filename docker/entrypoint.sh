@@ -1,16 +1,39 @@
 #!/bin/sh
-# Start rcssserver3d headless. SYNC=1 switches on agent sync mode and off real-time mode;
-# the server runs single-threaded (with the stock threading a monitor connection crashed it under
-# Ruby 3.1, see tests/fixtures/rcssserver3d-0.7.3/README.txt).
+# Start rcssserver3d headless with the project's settings, written after the install into the
+# user copies in ~/.simspark (the server prefers them to the installed scripts, which `make
+# install` rewrites):
+#   spark.rb:        $serverMultiThreadedMode = false, $threadedAgentControl = false (with the
+#                    stock threading a monitor connection crashed it under Ruby 3.1, see
+#                    tests/fixtures/rcssserver3d-0.7.3/README.txt); SYNC=1: $agentSyncMode = true
+#   rcssserver3d.rb: SYNC=1: $enableRealTimeMode = false
+# Ports: AGENT_PORT (default 3100) and MONITOR_PORT (default 3200), on all interfaces.
+# Runs under tini (PID 1), which forwards SIGTERM to the server.
 set -eu
-mkdir -p "$HOME/.simspark"
-spark_rb=$(find /opt/simspark -name spark.rb | head -n 1)
-cp "$spark_rb" "$HOME/.simspark/spark.rb"
-sed -i -e 's/^\$serverMultiThreadedMode *= *.*/$serverMultiThreadedMode = false/' \
-       -e 's/^\$threadedAgentControl *= *.*/$threadedAgentControl = false/' "$HOME/.simspark/spark.rb"
+
+prefix=${RCSS_PREFIX:-/opt/rcssserver3d}
+dot=$HOME/.simspark
+mkdir -p "$dot"
+cp "$prefix/share/simspark/spark.rb" "$dot/spark.rb"
+cp "$prefix/share/rcssserver3d/rcssserver3d.rb" "$dot/rcssserver3d.rb"
+
+set_var() {  # set_var FILE NAME VALUE: replace the assignment `$NAME = ...` (it must exist)
+    grep -q "^\$$2 *=" "$1" || { echo "rcss-entrypoint: no \$$2 in $1" >&2; exit 1; }
+    sed -i -e "s/^\\\$$2 *=.*/\$$2 = $3/" "$1"
+}
+
+set_var "$dot/spark.rb" serverMultiThreadedMode false
+set_var "$dot/spark.rb" threadedAgentControl false
 if [ "${SYNC:-0}" = "1" ]; then
-    sed -i -e 's/^\$agentSyncMode *= *.*/$agentSyncMode = true/' "$HOME/.simspark/spark.rb"
-    rcss_rb=$(find /opt/simspark -name rcssserver3d.rb | head -n 1)
-    sed -i -e 's/^\$enableRealTimeMode *= *.*/$enableRealTimeMode = false/' "$rcss_rb"
+    set_var "$dot/spark.rb" agentSyncMode true
+    set_var "$dot/rcssserver3d.rb" enableRealTimeMode false
+    mode="sync mode"
+else
+    set_var "$dot/spark.rb" agentSyncMode false
+    set_var "$dot/rcssserver3d.rb" enableRealTimeMode true
+    mode="real-time mode"
 fi
-exec rcssserver3d "$@"
+agent_port=${AGENT_PORT:-3100}
+monitor_port=${MONITOR_PORT:-3200}
+echo "rcss-entrypoint: rcssserver3d in $mode, agents on 0.0.0.0:$agent_port, monitors on 0.0.0.0:$monitor_port"
+cd "$dot"
+exec "$prefix/bin/rcssserver3d" --agent-port "$agent_port" --server-port "$monitor_port" "$@"
