@@ -21,11 +21,9 @@
 ARG SIMSPARK_SOURCE=upstream
 
 FROM debian:bookworm-slim AS deps
-RUN apt-get update && apt-get install -y --no-install-recommends \
-        build-essential cmake pkg-config ca-certificates git \
-        libode-dev ruby ruby-dev libboost-dev libboost-thread-dev libboost-system-dev \
-        libboost-regex-dev libboost-date-time-dev libdevil-dev libsdl1.2-dev zlib1g-dev \
-        libfreetype-dev libgl-dev libglu1-mesa-dev \
+COPY docker/debian-build-deps.txt /tmp/
+RUN apt-get update && apt-get install -y --no-install-recommends ca-certificates git \
+        $(grep -v '^#' /tmp/debian-build-deps.txt) \
     && rm -rf /var/lib/apt/lists/*
 
 # upstream release "Merge branch 'simspark-0.3.2_rcssserver3d-0.7.3'" (2021-01-15)
