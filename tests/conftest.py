@@ -1,15 +1,143 @@
-"""Shared pytest fixtures: paths to the recorded rcssserver3d 0.7.3 data copied into tests/."""
+"""Shared pytest fixtures: the recorded rcssserver3d 0.7.3 data, and the servers under test.
+
+Servers: ``server`` runs a test once on a fresh embedded simulator ("embedded") and once on a
+fresh local rcssserver3d ("rcssserver3d", marker ``rcss``), both in sync mode. The local
+rcssserver3d is found via ``RCSS_BIN``, ``PATH`` or the install prefix (agent/rcss_local.py);
+``RCSS_SERVER=host:port`` (monitor port ``RCSS_MONITOR_PORT``, default 3200) uses an external one
+instead. Without any, the rcssserver3d runs skip with the reason; the header of the test run says
+which applies. A failing test's report ends with the tail of the server's log (the whole log
+stays in the test's tmp_path).
+"""
 
 from __future__ import annotations
 
+import os
+import socket
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
 
+import mjsim
+from agent.rcss_local import LocalRcssServer, LocalServerError, find_rcssserver3d
+
 FIXTURES = Path(__file__).resolve().parent / "fixtures" / "rcssserver3d-0.7.3"
+EMBEDDED, RCSS = "embedded", "rcssserver3d"
 
 
 @pytest.fixture(scope="session")
 def rcss_fixtures() -> Path:
     """Directory of the real rcssserver3d 0.7.3 recordings (see its README.txt)."""
     return FIXTURES
+
+
+def rcss_status() -> tuple[bool, str]:
+    """Whether the rcssserver3d tests can run here, and one line saying with what or why not."""
+    addr = os.environ.get("RCSS_SERVER")
+    if addr:
+        return True, f"external server RCSS_SERVER={addr}"
+    found = find_rcssserver3d()
+    if found.path is None:
+        return False, found.reason
+    return True, f"local {found.path} ({found.reason}), a fresh server per test"
+
+
+def pytest_report_header(config: pytest.Config) -> str:
+    ok, why = rcss_status()
+    return f"rcssserver3d tests: {'run' if ok else 'skipped'}: {why}"
+
+
+@dataclass(frozen=True)
+class ServerUnderTest:
+    """One server a test runs against: ``kind`` is "embedded" or "rcssserver3d"."""
+
+    kind: str
+    host: str
+    agent_port: int
+    monitor_port: int
+    embedded: mjsim.ServerHandle | None = None  # the embedded simulator's ground truth, if that one
+    local: LocalRcssServer | None = None  # a local rcssserver3d started for this test
+
+    @property
+    def addr(self) -> tuple[str, int, int]:
+        """(host, agent port, monitor port), as ``run_walk`` takes them."""
+        return self.host, self.agent_port, self.monitor_port
+
+    @property
+    def is_rcss(self) -> bool:
+        return self.kind == RCSS
+
+
+def _external() -> ServerUnderTest:
+    addr = os.environ["RCSS_SERVER"]
+    host, _, port = addr.rpartition(":")
+    mport = int(os.environ.get("RCSS_MONITOR_PORT", "3200"))
+    try:
+        socket.create_connection((host, int(port)), timeout=2.0).close()
+    except (OSError, ValueError) as e:
+        pytest.skip(f"RCSS_SERVER={addr} is not reachable: {e}")
+    return ServerUnderTest(RCSS, host, int(port), mport)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo[None]) -> Iterator[None]:
+    """Append the tail of each local rcssserver3d's log to the report of a failing test."""
+    outcome = yield
+    rep = outcome.get_result()
+    servers: list[LocalRcssServer] = getattr(item, "_rcss_servers", [])
+    if rep.failed and servers:
+        for srv in servers:
+            rep.sections.append((f"rcssserver3d log ({srv.log_path}), last lines", srv.log_tail(40)))
+
+
+@pytest.fixture
+def start_rcss(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[Callable[..., ServerUnderTest]]:
+    """``start_rcss(sync=True)`` → a fresh local rcssserver3d (free ports), stopped after the test
+    whatever happens; ``sync=False`` for real-time mode. With RCSS_SERVER set: that server."""
+    started: list[LocalRcssServer] = []
+    request.node._rcss_servers = started
+
+    def start(sync: bool = True) -> ServerUnderTest:
+        if os.environ.get("RCSS_SERVER"):
+            return _external()
+        found = find_rcssserver3d()
+        if found.path is None:
+            if os.environ.get("RCSS_BIN"):
+                pytest.fail(found.reason)
+            pytest.skip(found.reason)
+        srv = LocalRcssServer(found.path, sync=sync, workdir=tmp_path / f"rcssserver3d-{len(started)}")
+        started.append(srv)
+        try:
+            srv.start()
+        except LocalServerError as e:
+            pytest.fail(str(e))
+        return ServerUnderTest(RCSS, srv.host, srv.agent_port, srv.monitor_port, local=srv)
+
+    try:
+        yield start
+    finally:
+        for srv in started:
+            srv.stop()
+
+
+@pytest.fixture
+def rcss_server(start_rcss: Callable[..., ServerUnderTest]) -> ServerUnderTest:
+    """A fresh local rcssserver3d in sync mode (or RCSS_SERVER), or skip with the reason."""
+    return start_rcss(sync=True)
+
+
+@pytest.fixture(params=[EMBEDDED, pytest.param(RCSS, marks=pytest.mark.rcss)])
+def server(request: pytest.FixtureRequest, start_rcss: Callable[..., ServerUnderTest]) -> Iterator[ServerUnderTest]:
+    """Each test twice: a fresh embedded simulator and a fresh rcssserver3d, both in sync mode."""
+    if request.param == EMBEDDED:
+        with mjsim.start_server(sync=True, seed=0) as srv:
+            yield ServerUnderTest(EMBEDDED, "127.0.0.1", srv.agent_port, srv.monitor_port, embedded=srv)
+    else:
+        yield start_rcss(sync=True)
+
+
+def xfail_on_rcss(request: pytest.FixtureRequest, srv: ServerUnderTest, reason: str) -> None:
+    """Mark this run as a known failure on rcssserver3d (non-strict: it may pass); no-op on embedded."""
+    if srv.is_rcss:
+        request.applymarker(pytest.mark.xfail(strict=False, reason=reason))
