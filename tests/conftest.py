@@ -14,7 +14,6 @@ from __future__ import annotations
 import os
 import socket
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
@@ -22,8 +21,9 @@ import pytest
 import mjsim
 from agent.rcss_local import LocalRcssServer, LocalServerError, find_rcssserver3d
 
+from .servers import EMBEDDED, RCSS, ServerUnderTest, rcss_status
+
 FIXTURES = Path(__file__).resolve().parent / "fixtures" / "rcssserver3d-0.7.3"
-EMBEDDED, RCSS = "embedded", "rcssserver3d"
 
 
 @pytest.fixture(scope="session")
@@ -32,41 +32,9 @@ def rcss_fixtures() -> Path:
     return FIXTURES
 
 
-def rcss_status() -> tuple[bool, str]:
-    """Whether the rcssserver3d tests can run here, and one line saying with what or why not."""
-    addr = os.environ.get("RCSS_SERVER")
-    if addr:
-        return True, f"external server RCSS_SERVER={addr}"
-    found = find_rcssserver3d()
-    if found.path is None:
-        return False, found.reason
-    return True, f"local {found.path} ({found.reason}), a fresh server per test"
-
-
 def pytest_report_header(config: pytest.Config) -> str:
     ok, why = rcss_status()
     return f"rcssserver3d tests: {'run' if ok else 'skipped'}: {why}"
-
-
-@dataclass(frozen=True)
-class ServerUnderTest:
-    """One server a test runs against: ``kind`` is "embedded" or "rcssserver3d"."""
-
-    kind: str
-    host: str
-    agent_port: int
-    monitor_port: int
-    embedded: mjsim.ServerHandle | None = None  # the embedded simulator's ground truth, if that one
-    local: LocalRcssServer | None = None  # a local rcssserver3d started for this test
-
-    @property
-    def addr(self) -> tuple[str, int, int]:
-        """(host, agent port, monitor port), as ``run_walk`` takes them."""
-        return self.host, self.agent_port, self.monitor_port
-
-    @property
-    def is_rcss(self) -> bool:
-        return self.kind == RCSS
 
 
 def _external() -> ServerUnderTest:
@@ -135,9 +103,3 @@ def server(request: pytest.FixtureRequest, start_rcss: Callable[..., ServerUnder
             yield ServerUnderTest(EMBEDDED, "127.0.0.1", srv.agent_port, srv.monitor_port, embedded=srv)
     else:
         yield start_rcss(sync=True)
-
-
-def xfail_on_rcss(request: pytest.FixtureRequest, srv: ServerUnderTest, reason: str) -> None:
-    """Mark this run as a known failure on rcssserver3d (non-strict: it may pass); no-op on embedded."""
-    if srv.is_rcss:
-        request.applymarker(pytest.mark.xfail(strict=False, reason=reason))

@@ -1,13 +1,23 @@
-"""Protocol parity with the rcssserver3d 0.7.3 recordings: tags, order, formats, latency."""
+"""Protocol parity with the rcssserver3d 0.7.3 recordings: tags, order, formats, latency.
+
+Each test runs on the embedded simulator and on a live rcssserver3d (``proto_server``): the
+recordings must describe both.
+"""
 
 from __future__ import annotations
 
 import re
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
 import pytest
 from rawclient import ZERO, Agent, hj, now, tags
+
+import mjsim
+from agent import CycleTimeout, Trainer
+
+from ..servers import EMBEDDED, RCSS, ServerUnderTest
 
 NUM = re.compile(r"(?<![\w.])-?\d+\.\d+(?![\w.])")
 
@@ -27,9 +37,23 @@ def normalise(tag_list: list[str]) -> list[str]:
     return [t for t in tag_list if not t.startswith("hear")]
 
 
-def test_perception_tags_order_and_format_match_recording(sync_server, rcss_fixtures) -> None:
+@pytest.fixture(params=[EMBEDDED, pytest.param(RCSS, marks=pytest.mark.rcss)])
+def proto_server(request: pytest.FixtureRequest,
+                 start_rcss: Callable[..., ServerUnderTest]) -> Iterator[ServerUnderTest]:
+    """A fresh sync-mode server: the embedded one (seed 1, short sync timeout), or rcssserver3d."""
+    if request.param == EMBEDDED:
+        srv = mjsim.start_server(sync=True, seed=1, sync_timeout=1.0)
+        try:
+            yield ServerUnderTest(EMBEDDED, "127.0.0.1", srv.agent_port, srv.monitor_port, embedded=srv)
+        finally:
+            srv.stop()
+    else:
+        yield start_rcss(sync=True)
+
+
+def test_perception_tags_order_and_format_match_recording(proto_server, rcss_fixtures) -> None:
     rec = recorded(rcss_fixtures, "t1_type0_beam_still_recv.txt")
-    a = Agent(sync_server.agent_port, "Fixture")
+    a = Agent(proto_server.agent_port, "Fixture")
     for _ in range(150):
         a.cycle(ZERO)
     mine = a.msgs
@@ -65,8 +89,8 @@ def test_perception_tags_order_and_format_match_recording(sync_server, rcss_fixt
     assert acc and abs(float(acc.group(3)) - 9.81) < 0.3
 
 
-def test_see_format(sync_server) -> None:
-    a = Agent(sync_server.agent_port, "Fixture")
+def test_see_format(proto_server) -> None:
+    a = Agent(proto_server.agent_port, "Fixture")
     for _ in range(10):
         a.cycle(ZERO)
     see = [m for m in a.msgs[3:] if "(See" in m][0]
@@ -82,9 +106,9 @@ def test_see_format(sync_server) -> None:
 
 
 @pytest.mark.parametrize("after", [23])
-def test_latency_is_two_perceptions(sync_server, after: int) -> None:
+def test_latency_is_two_perceptions(proto_server, after: int) -> None:
     """(he1 1.0) sent after rx N first shows in rx N+2 as one full 0.02 s step (1.15 deg)."""
-    a = Agent(sync_server.agent_port, "Lat")
+    a = Agent(proto_server.agent_port, "Lat")
     while len(a.msgs) < after:
         a.cycle(ZERO)
     a.send("(he1 1.0)(syn)")  # reply to rx `after`
@@ -100,11 +124,11 @@ def test_latency_is_two_perceptions(sync_server, after: int) -> None:
     assert seq[2] - seq[1] == pytest.approx(1.146, abs=0.02)
 
 
-def test_legvel_dynamic_parity(sync_server, rcss_fixtures) -> None:
+def test_legvel_dynamic_parity(proto_server, rcss_fixtures) -> None:
     """Constant leg velocities: the joints move per cycle as in the recorded transcript."""
     rec = recorded(rcss_fixtures, "t1_type0_legvel_recv.txt")
     cmd = "(lle1 0.5)(rle1 -0.5)(lle3 1.0)(rle4 -1.0)"
-    a = Agent(sync_server.agent_port, "Fixture")
+    a = Agent(proto_server.agent_port, "Fixture")
     a.cycle()  # rx 1 -> init
     a.cycle()  # rx 2 -> beam; from rx 3 on the leg velocities
     for _ in range(40):
@@ -129,9 +153,9 @@ def test_legvel_dynamic_parity(sync_server, rcss_fixtures) -> None:
     assert last["llj1"] < 2.5
 
 
-def test_say_and_hear(sync_server) -> None:
-    a = Agent(sync_server.agent_port, "Talk", beam=(-2.0, 0.0, 0.0), start=False)
-    b = Agent(sync_server.agent_port, "Listen", beam=(-2.0, 1.0, 0.0), start=False)  # right
+def test_say_and_hear(proto_server) -> None:
+    a = Agent(proto_server.agent_port, "Talk", beam=(-2.0, 0.0, 0.0), start=False)
+    b = Agent(proto_server.agent_port, "Listen", beam=(-2.0, 1.0, 0.0), start=False)  # right
     a.start()
     b.start()
     for _ in range(5):
@@ -163,14 +187,21 @@ def test_say_and_hear(sync_server) -> None:
 
 
 @pytest.mark.parametrize("rtype", range(5))
-def test_every_robot_type_stands_with_the_server_perceptor_order(sync_server, rtype) -> None:
+def test_every_robot_type_stands_with_the_server_perceptor_order(proto_server, rtype) -> None:
     import config
 
-    a = Agent(sync_server.agent_port, f"Type{rtype}", rtype=rtype)
+    monitor = None if proto_server.embedded else Trainer("127.0.0.1", proto_server.monitor_port).connect()
+    state = None
+    a = Agent(proto_server.agent_port, f"Type{rtype}", rtype=rtype)
     effs = [j["effector"] for j in config.nao_model()["types"][str(rtype)]["joints"]]
     zero = "".join(f"({e} 0)" for e in effs)
     for _ in range(80):
         a.cycle(zero)
+        while monitor is not None:  # rcssserver3d: ground truth from the monitor stream
+            try:
+                state = monitor.receive(timeout=0.005)
+            except CycleTimeout:
+                break
     last = a.msgs[-1]
     key = "perceptor_order_type4" if rtype == 4 else "perceptor_order_type0"
     expected = []
@@ -182,7 +213,15 @@ def test_every_robot_type_stands_with_the_server_perceptor_order(sync_server, rt
         elif kind in ("time", "GS"):
             expected.append(kind)
     assert tags(last) == expected  # standing: every FRP present, no See in this cycle
-    snap = sync_server.snapshot().robots[0]
-    assert np.array(snap.torso_rot)[2, 2] > 0.99
+    if proto_server.embedded is not None:
+        snap = proto_server.embedded.snapshot().robots[0]
+        up_z, z = np.array(snap.torso_rot)[2, 2], snap.torso_pos[2]
+    else:
+        assert monitor is not None
+        monitor.close()
+        pose = state.agent("left", 1) if state is not None else None
+        assert pose is not None, "no ground truth from the monitor"
+        up_z, z = pose.up_z, pose.position[2]
+    assert up_z > 0.99
     height = config.nao_model()["types"][str(rtype)]["torso_centre_height_when_standing_straight"]
-    assert abs(snap.torso_pos[2] - height) < 0.01
+    assert abs(z - height) < 0.01

@@ -11,6 +11,8 @@ import pytest
 
 from agent.cli import main
 
+from ..servers import ServerUnderTest
+
 
 def test_embedded_walk_json_last_line(tmp_path: Path) -> None:
     """The main job: no --server starts the embedded simulator, walks, stops it."""
@@ -30,8 +32,8 @@ def test_embedded_walk_json_last_line(tmp_path: Path) -> None:
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_server_flag_and_prose_output(embedded: tuple[str, int, int], capsys: pytest.CaptureFixture[str]) -> None:
-    host, port, mport = embedded
+def test_server_flag_and_prose_output(server: ServerUnderTest, capsys: pytest.CaptureFixture[str]) -> None:
+    host, port, mport = server.addr
     rc = main(["walk", "--vx", "0.2", "--seconds", "2", "--server", f"{host}:{port}",
                "--monitor-port", str(mport)])
     text = capsys.readouterr().out

@@ -1,20 +1,21 @@
-"""The NAO gets up from its front and from its back on the embedded simulator.
+"""The NAO gets up from its front and from its back, on the embedded simulator and on rcssserver3d.
 
 The robot crouches, is beamed, and is tipped over by its ankle pitch joints; as soon as the fall
 detector reports the fall, :class:`GetUp` takes over for that side (it waits until the robot lies
 still, then plays the key frames). Success: for one second after the motion the torso stays
 upright (up-z ≥ 0.9 from the ground truth, the fall detector not fallen) and still, all within
-5 s of simulated time from the detection.
+5 s of simulated time from the detection. Ground truth: the embedded simulator's own state, on
+rcssserver3d the monitor stream (read after every cycle).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
 
 import pytest
 
 import mjsim
+from agent import CycleTimeout, Trainer
 from agent.behaviour.balance import FallDetector
 from agent.behaviour.getup import GetUp, KeyFrame, crouch_pose, sequence
 from agent.behaviour.motion import CYCLE, Servo
@@ -22,6 +23,8 @@ from agent.connection import Connection
 from agent.model import joint_specs
 from agent.perception import Perception
 from agent.protocol import beam
+
+from ..servers import ServerUnderTest
 
 UPRIGHT = 0.9  # world z of the torso's up axis
 STILL = 0.03  # m the torso may move while standing (it rocks a little after the push up)
@@ -32,8 +35,37 @@ STAND = 1.0  # s standing after the motion
 LIMIT = 5.0  # s of simulated time for get-up and standing
 
 
-def _up_z(srv: mjsim.ServerHandle) -> float:
-    return srv.snapshot().robots[0].torso_rot[2][2]
+class _Truth:
+    """Torso up-z and position: the embedded simulator's snapshot, or rcssserver3d's monitor stream."""
+
+    def __init__(self, srv: ServerUnderTest) -> None:
+        self.handle: mjsim.ServerHandle | None = srv.embedded
+        self.trainer = None if self.handle is not None else Trainer(srv.host, srv.monitor_port).connect()
+        self.state = None
+
+    def poll(self) -> None:
+        """Read what the monitor sent so far (no-op on the embedded simulator)."""
+        while self.trainer is not None:
+            try:
+                self.state = self.trainer.receive(timeout=0.005)
+            except CycleTimeout:
+                return
+
+    def torso(self) -> tuple[float, tuple[float, float, float]]:
+        if self.handle is not None:
+            r = self.handle.snapshot().robots[0]
+            return r.torso_rot[2][2], tuple(r.torso_pos)
+        a = self.state.agent("left", 1) if self.state is not None else None
+        assert a is not None, "no ground truth from the monitor"
+        return a.up_z, a.position
+
+    def close(self) -> None:
+        if self.trainer is not None:
+            self.trainer.close()
+
+
+def _up_z(truth: _Truth) -> float:
+    return truth.torso()[0]
 
 
 def _fall(conn: Connection, p: Perception, robot_type: int, side: str) -> tuple[Perception, FallDetector]:
@@ -56,9 +88,10 @@ def _fall(conn: Connection, p: Perception, robot_type: int, side: str) -> tuple[
     raise AssertionError("tipping the ankles did not make the robot fall")
 
 
-def _get_up(port: int, srv: mjsim.ServerHandle, robot_type: int, side: str, still: bool = True,
+def _get_up(server: ServerUnderTest, robot_type: int, side: str, still: bool = True,
             frames: tuple[KeyFrame, ...] | None = None, attempts: int = 1) -> None:
-    conn = Connection("127.0.0.1", port, sync_mode=True)
+    srv = _Truth(server)
+    conn = _PollingConnection(server, srv)
     try:
         conn.connect()
         p = conn.handshake(robot_type, 1, "getup")
@@ -73,13 +106,13 @@ def _get_up(port: int, srv: mjsim.ServerHandle, robot_type: int, side: str, stil
             fall.update(p)
             cycles += 1
             assert cycles * CYCLE <= LIMIT, "the motion does not end"
-        start = srv.snapshot().robots[0].torso_pos
+        start = srv.torso()[1]
         worst = 1.0
         for _ in range(round(STAND / CYCLE)):
             p = conn.step(gu.cycle(p))  # holds the final crouch pose
             worst = min(worst, _up_z(srv))
             assert not fall.update(p), f"fell on its {fall.side} after getting up"
-        end = srv.snapshot().robots[0].torso_pos
+        end = srv.torso()[1]
         moved = math.dist(start[:2], end[:2])
         total = (p.time or 0.0) - t0
         print(f"\nget-up from the {side}, type {robot_type}: {gu.settle_cycles * CYCLE:.2f} s to lie still, "
@@ -94,12 +127,20 @@ def _get_up(port: int, srv: mjsim.ServerHandle, robot_type: int, side: str, stil
         assert gu.attempts == attempts
     finally:
         conn.close()
+        srv.close()
 
 
-@pytest.fixture
-def server() -> Iterator[mjsim.ServerHandle]:
-    with mjsim.start_server(sync=True, seed=0) as srv:
-        yield srv
+class _PollingConnection(Connection):
+    """The agent's connection, reading the ground truth after every cycle."""
+
+    def __init__(self, server: ServerUnderTest, truth: _Truth) -> None:
+        super().__init__(server.host, server.agent_port, sync_mode=True)
+        self.truth = truth
+
+    def step(self, *commands: str, timeout: float | None = None) -> Perception:
+        p = super().step(*commands, timeout=timeout)
+        self.truth.poll()
+        return p
 
 
 FRONT_TYPES = [0, 1, 2, 3, 4]
@@ -107,25 +148,25 @@ BACK_TYPES = [0, 1, 2, 4]
 
 
 @pytest.mark.parametrize("robot_type", FRONT_TYPES)
-def test_get_up_from_front(server: mjsim.ServerHandle, robot_type: int) -> None:
-    _get_up(server.agent_port, server, robot_type, "front")
+def test_get_up_from_front(server: ServerUnderTest, robot_type: int) -> None:
+    _get_up(server, robot_type, "front")
 
 
 @pytest.mark.parametrize("robot_type", BACK_TYPES)
-def test_get_up_from_back(server: mjsim.ServerHandle, robot_type: int) -> None:
-    _get_up(server.agent_port, server, robot_type, "back")
+def test_get_up_from_back(server: ServerUnderTest, robot_type: int) -> None:
+    _get_up(server, robot_type, "back")
 
 
-def test_type3_gets_up_from_back(server: mjsim.ServerHandle) -> None:
+def test_type3_gets_up_from_back(server: ServerUnderTest) -> None:
     """Type 3 has its own back get-up; it stands up but still sways (several cm) in the second
     after the motion, so only uprightness is checked here."""
-    _get_up(server.agent_port, server, 3, "back", still=False)
+    _get_up(server, 3, "back", still=False)
 
 
-def test_retry_after_a_failed_attempt(server: mjsim.ServerHandle) -> None:
+def test_retry_after_a_failed_attempt(server: ServerUnderTest) -> None:
     """A first attempt that only crouches leaves the robot lying: GetUp starts again for the side
     the accelerometer reports and then stands up."""
-    _get_up(server.agent_port, server, 0, "front", frames=(KeyFrame(0.2, crouch=True),), attempts=2)
+    _get_up(server, 0, "front", frames=(KeyFrame(0.2, crouch=True),), attempts=2)
 
 
 def test_sequences_are_well_formed() -> None:

@@ -1,4 +1,5 @@
-"""A NAO really walks: the paper's walks and omnidirectional walking on the embedded simulator.
+"""A NAO really walks: the paper's walks and omnidirectional walking, on the embedded simulator
+and on rcssserver3d (the ``server`` fixture runs each test on both).
 
 Displacement and rotation are the torso's, from the monitor stream's ground truth, in the frame
 of the robot's start pose, against the gait's plan.
@@ -12,7 +13,7 @@ import pytest
 
 from agent.walkrun import WalkReport, WalkSpec, run_walk
 
-from .conftest import real_server
+from ..servers import ServerUnderTest
 
 POS_TOL = 0.02  # m
 YAW_TOL = 3.0  # deg
@@ -37,18 +38,18 @@ PLANNED = {"forward": (0.1, 0.0, 0.0), "sideways": (0.0, 0.1, 0.0), "turn": (Non
 
 @pytest.mark.parametrize("pitch", [0.0, 20.0])
 @pytest.mark.parametrize("name", ["forward", "sideways", "turn"])
-def test_paper_walk_type0_coupled(embedded: tuple[str, int, int], name: str, pitch: float) -> None:
-    r = run_walk(WalkSpec(name=name, trunk_pitch=math.radians(pitch)), *embedded, robot_type=0)
+def test_paper_walk_type0_coupled(server: ServerUnderTest, name: str, pitch: float) -> None:
+    r = run_walk(WalkSpec(name=name, trunk_pitch=math.radians(pitch)), *server.addr, robot_type=0)
     dx, dy, dyaw = PLANNED[name]  # the plan itself is the paper's walk (section 5)
     if dx is not None:
         assert r.planned[0] == pytest.approx(dx, abs=1e-3) and r.planned[1] == pytest.approx(dy, abs=1e-3)
     assert math.degrees(r.planned[2]) == pytest.approx(dyaw, abs=0.1)
-    _check_scripted(r, f"{name} η={pitch:.0f}° type 0")
+    _check_scripted(r, f"{name} η={pitch:.0f}° type 0 on {server.kind}")
 
 
 @pytest.mark.parametrize("robot_type", [1, 2, 3, 4])
-def test_other_types_walk_forward(embedded: tuple[str, int, int], robot_type: int) -> None:
-    r = run_walk(WalkSpec(name="forward"), *embedded, robot_type=robot_type)
+def test_other_types_walk_forward(server: ServerUnderTest, robot_type: int) -> None:
+    r = run_walk(WalkSpec(name="forward"), *server.addr, robot_type=robot_type)
     assert not r.fell, f"type {robot_type} fell on its {r.fall_side}"
     assert r.measured is not None
     pos, yaw = _errors(r)
@@ -57,25 +58,25 @@ def test_other_types_walk_forward(embedded: tuple[str, int, int], robot_type: in
 
 
 @pytest.mark.parametrize("robot_type", [2, 3])
-def test_other_types_walk_omnidirectionally_at_speed(embedded: tuple[str, int, int], robot_type: int) -> None:
+def test_other_types_walk_omnidirectionally_at_speed(server: ServerUnderTest, robot_type: int) -> None:
     """Type 2 (ankle roll 3.47 rad/s) needs its leg slowed as one (scale_legs in robot_types.toml)
     to walk 0.5 m/s; type 3 (longer legs) shares it."""
-    r = run_walk(WalkSpec(vx=0.5, seconds=10.0), *embedded, robot_type=robot_type, max_seconds=60)
+    r = run_walk(WalkSpec(vx=0.5, seconds=10.0), *server.addr, robot_type=robot_type, max_seconds=60)
     assert not r.fell, f"type {robot_type} fell on its {r.fall_side}"
     assert r.measured is not None
     print(f"\nomnidirectional type {robot_type}: {r.measured[0]:.2f} m in 10 s at 0.5 m/s commanded")
     assert r.measured[0] >= 3.0
 
 
-def test_independent_mode_walks(embedded: tuple[str, int, int]) -> None:
+def test_independent_mode_walks(server: ServerUnderTest) -> None:
     """Each hip free. (At η = 20° this mode needs θ1 up to +5°, beyond the server's +1° stop, which
     is why the coupled solution is the default: it keeps the shared joint inside its range.)"""
-    r = run_walk(WalkSpec(name="turn", mode="independent"), *embedded)
+    r = run_walk(WalkSpec(name="turn", mode="independent"), *server.addr)
     _check_scripted(r, "turn η=0° independent hips")
 
 
-def test_omnidirectional_3m_forward(embedded: tuple[str, int, int]) -> None:
-    r = run_walk(WalkSpec(vx=0.5, seconds=10.0), *embedded, max_seconds=60)
+def test_omnidirectional_3m_forward(server: ServerUnderTest) -> None:
+    r = run_walk(WalkSpec(vx=0.5, seconds=10.0), *server.addr, max_seconds=60)
     assert not r.fell, f"fell on its {r.fall_side}"
     assert r.measured is not None
     dx, dy, dyaw = r.measured
@@ -85,24 +86,7 @@ def test_omnidirectional_3m_forward(embedded: tuple[str, int, int]) -> None:
     assert dx >= 3.0
 
 
-@pytest.mark.parametrize("pitch", [0.0, 20.0])
-@pytest.mark.parametrize("name", ["forward", "sideways", "turn"])
-def test_real_server_paper_walk(name: str, pitch: float) -> None:
-    """The same scripted walks against a real rcssserver3d (RCSS_SERVER=host:port)."""
-    host, port, mport = real_server()
-    r = run_walk(WalkSpec(name=name, trunk_pitch=math.radians(pitch)), host, port, mport)
-    _check_scripted(r, f"{name} η={pitch:.0f}° on rcssserver3d {host}:{port}")
-
-
-def test_real_server_omnidirectional_3m() -> None:
-    host, port, mport = real_server()
-    r = run_walk(WalkSpec(vx=0.3, seconds=14.0), host, port, mport, max_seconds=60)
-    assert not r.fell and r.measured is not None
-    print(f"\nrcssserver3d omnidirectional: {r.measured[0]:.3f} m, {r.measured[0] / r.walk_seconds:.3f} m/s")
-    assert r.measured[0] >= 3.0
-
-
-def test_fall_is_detected_and_the_robot_gets_up(embedded: tuple[str, int, int]) -> None:
+def test_fall_is_detected_and_the_robot_gets_up(server: ServerUnderTest) -> None:
     """A walk the robot cannot keep up: 0.5 m/s with the paper's section-5 swing (minimum-jerk,
     1.5 cm lift, upright trunk; the tuned [omni] swing walks it, bench_walk.py). It falls on its
     front; the runner reports the side, and the get-up (this fall needs a retry: the front motion
@@ -113,7 +97,7 @@ def test_fall_is_detected_and_the_robot_gets_up(embedded: tuple[str, int, int]) 
                    "omni.step_height": 0.015, "omni.trunk_pitch": 0.0, "omni.accel_x": 1.0}
     settings = load_settings(0, overrides=paper_swing)
     lines: list[str] = []
-    r = run_walk(WalkSpec(vx=0.5, seconds=6.0), *embedded, settings=settings, progress=lines.append)
+    r = run_walk(WalkSpec(vx=0.5, seconds=6.0), *server.addr, settings=settings, progress=lines.append)
     print("\n" + "\n".join(line for line in lines if not line.startswith("step")))
     assert r.fell and r.fall_side in ("front", "back")
     assert any(f"fell on its {r.fall_side}" in line for line in lines)
