@@ -58,15 +58,16 @@ def image() -> str:
 
 
 def _wait_ready(cid: str, timeout: float = 60.0) -> str:
-    """The container's log once the server accepts agents (it prints the init of its plugins)."""
+    """The container's log once the server listens (it has registered its agent control)."""
     deadline = time.monotonic() + timeout
     logs = ""
     while time.monotonic() < deadline:
-        logs = _podman("logs", cid, check=False).stdout + _podman("logs", cid, check=False).stderr
+        out = _podman("logs", cid, check=False)
+        logs = out.stdout + out.stderr
         state = _podman("inspect", "--format", "{{.State.Running}}", cid, check=False).stdout.strip()
         if state != "true":
             raise AssertionError(f"the container stopped during start-up:\n{logs[-3000:]}")
-        if "rcss-entrypoint:" in logs and "(NetControl)" in logs:
+        if "rcss-entrypoint:" in logs and "SimControlNode 'AgentControl' registered" in logs:
             return logs
         time.sleep(0.5)
     raise AssertionError(f"the server did not come up within {timeout:.0f} s:\n{logs[-3000:]}")
