@@ -7,6 +7,8 @@ minutes; a rerun uses podman's layer cache and takes seconds):
 
 Skips with the reason without podman or without a source tree (``RCSS_SRC``: a SimSpark tree
 with spark/ and rcssserver3d/, given to the build as the named context ``simspark``).
+``RCSS_BUILD_JOBS=N`` is passed as the build argument ``JOBS`` (compile jobs; a build argument is
+part of the layer cache key, so pass the same value as an earlier build to reuse its layers).
 """
 
 from __future__ import annotations
@@ -52,7 +54,9 @@ def image() -> str:
     if shutil.which("podman") is None:
         pytest.skip("podman is not installed")
     src = _source()
+    jobs = os.environ.get("RCSS_BUILD_JOBS")
     _podman("build", "-t", IMAGE, "--build-arg", "SIMSPARK_SOURCE=local",
+            *(["--build-arg", f"JOBS={jobs}"] if jobs else []),
             "--build-context", f"simspark={src}", str(ROOT), timeout=4 * 3600)
     return IMAGE
 
