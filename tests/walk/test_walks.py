@@ -67,7 +67,8 @@ def test_other_types_walk_omnidirectionally_at_speed(request: pytest.FixtureRequ
     """Type 2 (ankle roll 3.47 rad/s) needs its leg slowed as one (scale_legs in robot_types.toml)
     to walk 0.5 m/s; type 3 (longer legs) shares it."""
     if robot_type == 2:
-        xfail_on_rcss(request, server, "issue #12: type 2 at 0.5 m/s falls on its front on rcssserver3d")
+        xfail_on_rcss(request, server, "issue #12: type 2 at 0.5 m/s falls on its front on rcssserver3d "
+                      "in some runs (1 of 2 here)")
     r = run_walk(WalkSpec(vx=0.5, seconds=10.0), *server.addr, robot_type=robot_type, max_seconds=60)
     assert not r.fell, f"type {robot_type} fell on its {r.fall_side}"
     assert r.measured is not None
