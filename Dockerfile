@@ -8,7 +8,8 @@
 #   or a local SimSpark tree (spark/ and rcssserver3d/ in it), as a named build context:
 #     podman build -t rcssserver3d:0.7.3 --build-arg SIMSPARK_SOURCE=local \
 #         --build-context simspark=/path/to/SimSpark .
-# Run (tini is PID 1, so SIGTERM / `podman stop` stops it at once; it listens on all interfaces):
+# Run (tini is PID 1 and the entrypoint turns SIGTERM into the SIGINT the server stops on, so
+# `podman stop` ends it at once with status 0; it listens on all interfaces):
 #   podman run --rm -p 127.0.0.1:3100:3100 -p 127.0.0.1:3200:3200 rcssserver3d:0.7.3            # real-time
 #   podman run --rm -e SYNC=1 -p 127.0.0.1:3100:3100 -p 127.0.0.1:3200:3200 rcssserver3d:0.7.3  # sync mode
 #   nao3d walk forward --server 127.0.0.1:3100

@@ -104,6 +104,17 @@ def installed_scripts(binary: Path) -> dict[str, Path]:
     return found
 
 
+def _die_with_parent() -> None:
+    """In the child before exec (Linux): SIGKILL it when the thread that started it dies, so a
+    killed test run leaves no server behind (in sync mode an idle one spins at full CPU)."""
+    try:
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
 def _accepts(host: str, port: int) -> bool:
     try:
         socket.create_connection((host, port), timeout=0.5).close()
@@ -192,7 +203,8 @@ class LocalRcssServer:
         # cwd: the server first looks for its scripts in ../../ of the working directory
         self.proc = subprocess.Popen([str(self.binary), "--agent-port", str(aport), "--server-port", str(mport)],
                                      cwd=home / ".simspark", env=env, stdin=subprocess.DEVNULL,
-                                     stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+                                     stdout=log, stderr=subprocess.STDOUT,
+                                     preexec_fn=_die_with_parent if sys.platform == "linux" else None)
         log.close()
         deadline = time.monotonic() + self.startup_timeout
         while time.monotonic() < deadline:
@@ -219,18 +231,17 @@ class LocalRcssServer:
         return self.proc is not None and self.proc.poll() is None
 
     def _terminate(self, timeout: float = 5.0) -> int | None:
-        """SIGINT (the server's own clean shutdown), then SIGTERM, then SIGKILL."""
+        """SIGINT (the server's own clean shutdown; it catches SIGTERM through Ruby and never acts on
+        it), then SIGKILL."""
         proc, self.proc = self.proc, None
         if proc is None:
             return None
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            if proc.poll() is not None:
-                break
-            proc.send_signal(sig)
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGINT)
             try:
                 proc.wait(timeout=timeout)
             except subprocess.TimeoutExpired:
-                continue
+                pass
         if proc.poll() is None:
             proc.kill()
             proc.wait()

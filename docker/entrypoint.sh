@@ -7,7 +7,9 @@
 #                    tests/fixtures/rcssserver3d-0.7.3/README.txt); SYNC=1: $agentSyncMode = true
 #   rcssserver3d.rb: SYNC=1: $enableRealTimeMode = false
 # Ports: AGENT_PORT (default 3100) and MONITOR_PORT (default 3200), on all interfaces.
-# Runs under tini (PID 1), which forwards SIGTERM to the server.
+# Runs under tini (PID 1), which forwards SIGTERM to this script. The server itself stops cleanly
+# only on SIGINT (its Ruby interpreter catches SIGTERM and never acts on it), so this script stays
+# its parent and turns SIGTERM into SIGINT.
 set -eu
 
 prefix=${RCSS_PREFIX:-/opt/rcssserver3d}
@@ -36,4 +38,14 @@ agent_port=${AGENT_PORT:-3100}
 monitor_port=${MONITOR_PORT:-3200}
 echo "rcss-entrypoint: rcssserver3d in $mode, agents on 0.0.0.0:$agent_port, monitors on 0.0.0.0:$monitor_port"
 cd "$dot"
-exec "$prefix/bin/rcssserver3d" --agent-port "$agent_port" --server-port "$monitor_port" "$@"
+"$prefix/bin/rcssserver3d" --agent-port "$agent_port" --server-port "$monitor_port" "$@" &
+pid=$!
+trap 'kill -INT "$pid" 2>/dev/null' TERM INT
+status=0
+wait "$pid" || status=$?
+if kill -0 "$pid" 2>/dev/null; then  # woken by the trap: wait for the server to finish
+    status=0
+    wait "$pid" || status=$?
+fi
+echo "rcss-entrypoint: rcssserver3d exited with $status"
+exit "$status"

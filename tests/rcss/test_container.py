@@ -96,10 +96,12 @@ def test_walk_against_the_container_and_sigterm_stops_it(image: str) -> None:
         assert doc["fell"] is False and doc["measured"] is not None
         assert abs(doc["measured"]["dx"] - doc["planned"]["dx"]) < 0.02
         assert abs(doc["measured"]["dy"] - doc["planned"]["dy"]) < 0.02
-        # SIGTERM reaches the server through tini: it ends at once (143), not by podman's SIGKILL
-        # after the 10 s grace period (137)
+        # SIGTERM (tini → entrypoint → SIGINT to the server) ends it cleanly with 0, not by
+        # podman's SIGKILL after the 10 s grace period (137)
         _podman("stop", "-t", "10", cid, timeout=60)
         code = _podman("inspect", "--format", "{{.State.ExitCode}}", cid).stdout.strip()
-        assert code == "143", f"exit code {code} after SIGTERM (137: it ignored SIGTERM and was killed)"
+        out = _podman("logs", cid, check=False)
+        assert code == "0", f"exit code {code} after SIGTERM (137: it ignored SIGTERM and was killed)"
+        assert "rcssserver3d exited with 0" in out.stdout + out.stderr
     finally:
         _podman("rm", "-f", cid, check=False)
