@@ -230,7 +230,7 @@ class _MiniRcss:
 
 def rcss_starter() -> tuple[Any, str]:
     """The project's local-server starter if present (its module may move), else :class:`_MiniRcss`."""
-    for name in ("agent", "agent.rcss_local", "agent.comm", "agent.comm.rcss_local"):
+    for name in ("agent", "agent.comm.rcss_local", "agent.comm", "agent.comm.rcss_local"):
         try:
             cls = importlib.import_module(name).LocalRcssServer
             return cls, f"{name}.LocalRcssServer"

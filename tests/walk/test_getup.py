@@ -10,12 +10,13 @@ upright (up-z ≥ 0.9 from the ground truth, the fall detector not fallen) and s
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
 
 import pytest
 
 import mjsim
+from agent import CycleTimeout, Trainer
 from agent.comm.connection import Connection
+from agent.comm.perception import Perception
 from agent.model import joint_specs
 from agent.runtime import Player
 from agent.settings import load_settings
@@ -23,6 +24,8 @@ from agent.skills.action import Action
 from agent.skills.getup import GetUp, KeyFrame, crouch_pose, sequence
 from agent.skills.motion import CYCLE, Servo
 from agent.world import World
+
+from ..servers import ServerUnderTest, xfail_on_rcss
 
 UPRIGHT = 0.9  # world z of the torso's up axis
 # Tolerances are at least twice the worst value measured on mujoco 4.0.1 and 4.1.0 over 18 falls
@@ -35,8 +38,37 @@ STAND = 1.0  # s standing after the motion
 LIMIT = 5.0  # s of simulated time for get-up and standing
 
 
-def _up_z(srv: mjsim.ServerHandle) -> float:
-    return srv.snapshot().robots[0].torso_rot[2][2]
+class _Truth:
+    """Torso up-z and position: the embedded simulator's snapshot, or rcssserver3d's monitor stream."""
+
+    def __init__(self, srv: ServerUnderTest) -> None:
+        self.handle: mjsim.ServerHandle | None = srv.embedded
+        self.trainer = None if self.handle is not None else Trainer(srv.host, srv.monitor_port).connect()
+        self.state = None
+
+    def poll(self) -> None:
+        """Read what the monitor sent so far (no-op on the embedded simulator)."""
+        while self.trainer is not None:
+            try:
+                self.state = self.trainer.receive(timeout=0.005)
+            except CycleTimeout:
+                return
+
+    def torso(self) -> tuple[float, tuple[float, float, float]]:
+        if self.handle is not None:
+            r = self.handle.snapshot().robots[0]
+            return r.torso_rot[2][2], tuple(r.torso_pos)
+        a = self.state.agent("left", 1) if self.state is not None else None
+        assert a is not None, "no ground truth from the monitor"
+        return a.up_z, a.position
+
+    def close(self) -> None:
+        if self.trainer is not None:
+            self.trainer.close()
+
+
+def _up_z(truth: _Truth) -> float:
+    return truth.torso()[0]
 
 
 def _leg_bend(robot_type: int) -> float:
@@ -62,9 +94,10 @@ def _fall(player: Player, robot_type: int, side: str) -> None:
         raise AssertionError("tipping the ankles did not make the robot fall")
 
 
-def _get_up(port: int, srv: mjsim.ServerHandle, robot_type: int, side: str,
+def _get_up(server: ServerUnderTest, robot_type: int, side: str,
             frames: tuple[KeyFrame, ...] | None = None, attempts: int = 1) -> None:
-    conn = Connection("127.0.0.1", port, sync_mode=True)
+    srv = _Truth(server)
+    conn = _PollingConnection(server, srv)
     try:
         player = Player(conn, World(robot_type))
         player.join(robot_type, 1, "getup")
@@ -79,13 +112,13 @@ def _get_up(port: int, srv: mjsim.ServerHandle, robot_type: int, side: str,
             player.step(gu.act(player.world))
             cycles += 1
             assert cycles * CYCLE <= LIMIT, "the motion does not end"
-        start = srv.snapshot().robots[0].torso_pos
+        start = srv.torso()[1]
         worst = 1.0
         for _ in range(round(STAND / CYCLE)):
             player.step(gu.act(player.world))  # holds the final crouch pose
             worst = min(worst, _up_z(srv))
             assert not fall.fallen, f"fell on its {fall.side} after getting up"
-        end = srv.snapshot().robots[0].torso_pos
+        end = srv.torso()[1]
         moved = math.dist(start[:2], end[:2])
         total = (player.perception.time or 0.0) - t0
         print(f"\nget-up from the {side}, type {robot_type}: {gu.settle_cycles * CYCLE:.2f} s to lie still, "
@@ -99,37 +132,69 @@ def _get_up(port: int, srv: mjsim.ServerHandle, robot_type: int, side: str,
         assert gu.attempts == attempts
     finally:
         conn.close()
+        srv.close()
 
 
-@pytest.fixture
-def server() -> Iterator[mjsim.ServerHandle]:
-    with mjsim.start_server(sync=True, seed=0) as srv:
-        yield srv
+class _PollingConnection(Connection):
+    """The agent's connection, reading the ground truth after every cycle."""
+
+    def __init__(self, server: ServerUnderTest, truth: _Truth) -> None:
+        super().__init__(server.host, server.agent_port, sync_mode=True)
+        self.truth = truth
+
+    def receive(self, timeout: float | None = None) -> Perception:
+        p = super().receive(timeout=timeout)
+        self.truth.poll()
+        return p
 
 
 FRONT_TYPES = [0, 1, 2, 3, 4]
 BACK_TYPES = [0, 1, 2, 4]
 
+#: get-ups known to fail on rcssserver3d 0.7.3 (sync mode), as measured with the motions as they
+#: are (the robot still lies after 2 attempts; up-z = the torso's up axis from the monitor)
+RCSS_KNOWN = {
+    ("front", 0): "still lying on its front after 2 attempts (5.5 s), up-z 0.23",
+    ("front", 1): "still lying on its front after 2 attempts (5.9 s), up-z 0.27",
+    ("front", 2): "still lying on its front after 2 attempts (5.5 s), up-z 0.23",
+    ("front", 3): "still lying on its front after 2 attempts (6.0 s), up-z 0.30",
+    ("front", 4): "still lying on its front after 2 attempts (5.8 s), up-z 0.23",
+    ("back", 1): "still lying on its back after 2 attempts (7.0 s), up-z 0.02",
+    ("back", 2): "still lying on its back after 2 attempts (6.9 s), up-z 0.02",
+    ("back", 3): "still lying on its back after 2 attempts (8.0 s), up-z 0.02",
+}
+
+
+def _known_on_rcss(request: pytest.FixtureRequest, server: ServerUnderTest, side: str, robot_type: int) -> None:
+    why = RCSS_KNOWN.get((side, robot_type))
+    if why:
+        xfail_on_rcss(request, server, f"issue #12: get-up from the {side}, type {robot_type}, on rcssserver3d: {why}")
+
 
 @pytest.mark.parametrize("robot_type", FRONT_TYPES)
-def test_get_up_from_front(server: mjsim.ServerHandle, robot_type: int) -> None:
-    _get_up(server.agent_port, server, robot_type, "front")
+def test_get_up_from_front(request: pytest.FixtureRequest, server: ServerUnderTest, robot_type: int) -> None:
+    _known_on_rcss(request, server, "front", robot_type)
+    _get_up(server, robot_type, "front")
 
 
 @pytest.mark.parametrize("robot_type", BACK_TYPES)
-def test_get_up_from_back(server: mjsim.ServerHandle, robot_type: int) -> None:
-    _get_up(server.agent_port, server, robot_type, "back")
+def test_get_up_from_back(request: pytest.FixtureRequest, server: ServerUnderTest, robot_type: int) -> None:
+    _known_on_rcss(request, server, "back", robot_type)
+    _get_up(server, robot_type, "back")
 
 
-def test_type3_gets_up_from_back(server: mjsim.ServerHandle) -> None:
+def test_type3_gets_up_from_back(request: pytest.FixtureRequest, server: ServerUnderTest) -> None:
     """Type 3 has its own back get-up; it sways (several cm) in the second after the motion."""
-    _get_up(server.agent_port, server, 3, "back")
+    _known_on_rcss(request, server, "back", 3)
+    _get_up(server, 3, "back")
 
 
-def test_retry_after_a_failed_attempt(server: mjsim.ServerHandle) -> None:
+def test_retry_after_a_failed_attempt(request: pytest.FixtureRequest, server: ServerUnderTest) -> None:
     """A first attempt that only crouches leaves the robot lying: GetUp starts again for the side
     the accelerometer reports and then stands up."""
-    _get_up(server.agent_port, server, 0, "front", frames=(KeyFrame(0.2, crouch=True),), attempts=2)
+    xfail_on_rcss(request, server, "issue #12: on rcssserver3d the retry (the front get-up, type 0) leaves "
+                  "the robot lying on its front (fell on its front after getting up)")
+    _get_up(server, 0, "front", frames=(KeyFrame(0.2, crouch=True),), attempts=2)
 
 
 def test_sequences_are_well_formed() -> None:
