@@ -18,26 +18,23 @@ count: rcssserver3d takes seconds to build each robot, the embedded simulator a 
 from __future__ import annotations
 
 import argparse
-import importlib
 import json
 import math
 import multiprocessing as mp
 import os
-import re
-import shutil
 import signal
 import socket
 import statistics
 import struct
-import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from benchutil import machine  # noqa: E402
+
+from agent.comm.rcss_local import LocalRcssServer  # noqa: E402
 
 EFFECTORS = [
     "he1", "he2", "rae1", "rae2", "rae3", "rae4", "lae1", "lae2", "lae3", "lae4",
@@ -160,94 +157,15 @@ def run_embedded(n_agents: int, seconds: float) -> tuple[float, float]:
 # --- the reference server ---------------------------------------------------------------------
 
 
-class _MiniRcss:
-    """Stand-in starter for a local rcssserver3d, used when the project's starter is not there.
-
-    Copies the installed spark.rb / rcssserver3d.rb into a temporary ``HOME/.simspark`` with sync
-    mode, single-threaded, no real time (the server prefers those user copies), runs the binary on
-    free ports and waits until they accept.
-    """
-
-    def __init__(self, sync: bool = True) -> None:
-        binary = os.environ.get("RCSS_BIN") or shutil.which("rcssserver3d")
-        if not binary and os.access("/opt/rcssserver3d/bin/rcssserver3d", os.X_OK):
-            binary = "/opt/rcssserver3d/bin/rcssserver3d"
-        if not binary:
-            raise FileNotFoundError("no rcssserver3d: set RCSS_BIN or put it on PATH")
-        self.binary = Path(binary).resolve()
-        self.host = "127.0.0.1"
-        self.agent_port = self.monitor_port = 0
-        self.proc: subprocess.Popen[bytes] | None = None
-        self.sync = sync
-
-    def start(self) -> _MiniRcss:
-        self.dir = Path(tempfile.mkdtemp(prefix="bench-rcss-"))
-        dot = self.dir / ".simspark"
-        dot.mkdir()
-        share = self.binary.parent.parent / "share"
-        sets = {"spark.rb": {"serverMultiThreadedMode": "false", "threadedAgentControl": "false",
-                             "agentSyncMode": "true" if self.sync else "false"},
-                "rcssserver3d.rb": {"enableRealTimeMode": "false" if self.sync else "true"}}
-        for name, sub in (("spark.rb", "simspark"), ("rcssserver3d.rb", "rcssserver3d")):
-            text = (share / sub / name).read_text()
-            for var, val in sets[name].items():
-                text = re.sub(rf"^\${var}\s*=.*$", f"${var} = {val}", text, flags=re.MULTILINE)
-            (dot / name).write_text(text)
-        ports = []
-        for _ in range(2):
-            with socket.socket() as s:
-                s.bind(("", 0))
-                ports.append(s.getsockname()[1])
-        self.agent_port, self.monitor_port = ports
-        self.proc = subprocess.Popen(
-            [str(self.binary), "--agent-port", str(ports[0]), "--server-port", str(ports[1])],
-            cwd=dot, env=dict(os.environ, HOME=str(self.dir)), stdin=subprocess.DEVNULL,
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-        deadline = time.monotonic() + 30
-        while time.monotonic() < deadline:
-            if self.proc.poll() is not None:
-                raise RuntimeError(f"rcssserver3d exited with {self.proc.returncode} at start-up")
-            try:
-                socket.create_connection((self.host, ports[0]), timeout=0.5).close()
-                return self
-            except OSError:
-                time.sleep(0.1)
-        self.stop()
-        raise RuntimeError("rcssserver3d did not accept connections within 30 s")
-
-    def stop(self) -> None:
-        if self.proc is not None and self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGINT)
-            try:
-                self.proc.wait(5)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
-        self.proc = None
-        if hasattr(self, "dir"):
-            shutil.rmtree(self.dir, ignore_errors=True)
-
-
-def rcss_starter() -> tuple[Any, str]:
-    """The project's local-server starter if present (its module may move), else :class:`_MiniRcss`."""
-    for name in ("agent", "agent.comm.rcss_local", "agent.comm", "agent.comm.rcss_local"):
-        try:
-            cls = importlib.import_module(name).LocalRcssServer
-            return cls, f"{name}.LocalRcssServer"
-        except (ImportError, AttributeError):
-            continue
-    return _MiniRcss, "the script's own starter"
-
-
 def _cpu_seconds(pid: int) -> float:
     """utime + stime of a process (Linux /proc)."""
     fields = Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def run_rcss_local(starter: Any, n_agents: int, seconds: float) -> tuple[float, float]:
+def run_rcss_local(n_agents: int, seconds: float) -> tuple[float, float]:
     """(simulated s per wall s, simulated s per server CPU s) on a fresh local rcssserver3d."""
-    srv = starter(sync=True).start()
+    srv = LocalRcssServer(sync=True).start()
     try:
         wall, cpu = drive(srv.host, srv.agent_port, n_agents, seconds, srv.proc.pid)
     finally:
@@ -289,11 +207,10 @@ def main(argv: list[str] | None = None) -> int:
         servers["embedded"] = run_embedded
     note = "reference: none (--rcss or --server HOST:PORT to measure rcssserver3d in the same run)"
     if a.rcss:
-        starter, how = rcss_starter()
         try:
-            binary = starter(sync=True).binary
-            servers["rcssserver3d"] = lambda n, s: run_rcss_local(starter, n, s)
-            note = f"reference: local rcssserver3d {binary}, started by {how}"
+            binary = LocalRcssServer(sync=True).binary
+            servers["rcssserver3d"] = lambda n, s: run_rcss_local(n, s)
+            note = f"reference: local rcssserver3d {binary}"
         except Exception as e:  # noqa: BLE001 - say why, measure the rest
             note = f"reference: no local rcssserver3d ({e})"
     elif a.server:

@@ -28,6 +28,7 @@ from typing import Any
 
 import mjsim
 from agent import parse_perception
+from agent.comm.rcss_local import LocalRcssServer
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from benchutil import machine  # noqa: E402
@@ -55,10 +56,10 @@ def remote(host: str, port: int, monitor: int) -> Target:
     return target
 
 
-def local_rcss(starter: Any) -> Target:
+def local_rcss() -> Target:
     @contextlib.contextmanager
     def target() -> Iterator[tuple[str, int, int]]:
-        srv = starter(sync=True).start()
+        srv = LocalRcssServer(sync=True).start()
         try:
             yield srv.host, srv.agent_port, srv.monitor_port
         finally:
@@ -116,10 +117,7 @@ def main() -> None:
         servers[f"server {a.server}"] = remote(host or "127.0.0.1", int(port),
                                                a.monitor_port or int(port) + 100)
     elif a.rcss:
-        from bench_sim import rcss_starter
-
-        starter, how = rcss_starter()
-        servers[f"local rcssserver3d ({how})"] = local_rcss(starter)
+        servers[f"local rcssserver3d ({LocalRcssServer(sync=True).binary})"] = local_rcss()
     got = {label: walk_on(label, target, a) for label, target in servers.items()}
     if len(got) == 2:
         (ea, (es, eany, et)), (ra, (rs, rany, rt)) = got.items()
