@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
 from agent.comm.connection import Connection
+from agent.comm.perception import Perception
 from agent.comm.trainer import Trainer
 from agent.errors import AgentError
 from agent.runtime import Player
@@ -150,11 +151,12 @@ class OmniSchedule:
 def run_walk(spec: WalkSpec, host: str, port: int, monitor_port: int, robot_type: int = 0,
              settings: Settings | None = None, server_label: str | None = None,
              progress: Callable[[str], None] | None = None, max_seconds: float = 120.0,
-             getup: bool = True) -> WalkReport:
+             getup: bool = True, observers: Sequence[Callable[[World, Truth], None]] = ()) -> WalkReport:
     """Connect, beam, settle, walk ``spec``, stand, and report plan against ground truth.
 
     If the robot falls the walk ends; with ``getup`` it then plays the get-up motion for the side
-    it lies on and reports whether it stands again."""
+    it lies on and reports whether it stands again. ``observers`` see the world and the ground
+    truth after every cycle (e.g. to score the localisation)."""
     settings = settings or load_settings(robot_type)
     say = progress or (lambda _m: None)
     gen = make_generator(spec, robot_type, settings)
@@ -180,7 +182,13 @@ def run_walk(spec: WalkSpec, host: str, port: int, monitor_port: int, robot_type
         side = (p.game_state.side if p.game_state else None) or "left"
         unum = (p.game_state.unum if p.game_state else None) or int(rob["unum"])
         truth = Truth(trainer, side, unum)
-        player.observers.append(lambda _p: truth.poll())
+
+        def observe(_p: Perception) -> None:
+            truth.poll()
+            for o in observers:
+                o(world, truth)
+
+        player.observers.append(observe)
         # crouch into the gait's start pose first: the server beams the torso to z = 0.4 with the
         # legs as they are, and straight legs of types 1 and 3 would reach below the ground
         t0 = p.time or 0.0

@@ -1,7 +1,8 @@
-"""What the agent knows: the last perception, the torso's IMU state, the fall state, the field.
+"""What the agent knows: the last perception, the torso's IMU state, the fall state, the field,
+its own pose on the field and the ball (localisation).
 
 The runtime updates one :class:`World` per cycle before any skill runs; skills read it. Later:
-localisation and the ball and players.
+the other players.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from agent.comm.perception import Perception
 from agent.world.fall import FallDetector
 from agent.world.field import Field, field
 from agent.world.imu import Imu, body_rates, lying_on, torso_tilt
+from agent.world.localisation import Localisation, Pose2D
 
 
 class World:
@@ -23,6 +25,8 @@ class World:
         self.imu = Imu()
         self.fall = FallDetector(fall_angle)
         self.field: Field = field()
+        self.localisation = Localisation(self.field)
+        self.side: str | None = None  # "left" / "right" once the server said so
         self.cycles = 0
 
     def update(self, p: Perception) -> None:
@@ -30,6 +34,11 @@ class World:
         self.perception = p
         self.imu.update(p)
         self.fall.update(self.imu.tilt)
+        side = p.game_state.side if p.game_state is not None else None
+        if side is not None and side != self.side:
+            self.side = side
+            self.localisation.set_side(side, self.field)
+        self.localisation.update(p)
         self.cycles += 1
 
     @property
@@ -40,4 +49,5 @@ class World:
         return self.perception
 
 
-__all__ = ["FallDetector", "Field", "Imu", "World", "body_rates", "field", "lying_on", "torso_tilt"]
+__all__ = ["FallDetector", "Field", "Imu", "Localisation", "Pose2D", "World", "body_rates", "field", "lying_on",
+           "torso_tilt"]
