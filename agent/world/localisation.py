@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, lru_cache
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -46,6 +46,9 @@ GATE = 5.0
 JUMP_FITS = 2
 
 
+_Q = np.diag([Q_POS ** 2, Q_POS ** 2, Q_HEADING ** 2])
+
+
 @dataclass(frozen=True, slots=True)
 class Pose2D:
     """Position (m) and heading (rad, in (−π, π]) on the field."""
@@ -70,7 +73,7 @@ def landmarks(f: Field, side: str = "left") -> dict[str, np.ndarray]:
     return {k: np.array(v) * flip for k, v in pts.items()}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Neck:
     """The neck chain of the NAO model (server torso axes: x right, y forward, z up)."""
 
@@ -82,11 +85,15 @@ class Neck:
 
     def camera_pose(self, hj1: float, hj2: float) -> tuple[np.ndarray, np.ndarray]:
         """(rotation head → torso, camera position in the torso frame) at these head angles (rad)."""
-        r1 = Rotation.from_rotvec(hj1 * self.yaw_axis)
-        r2 = Rotation.from_rotvec(hj2 * self.pitch_axis)
-        camera = self.yaw_anchor + r1.apply(self.pitch_anchor - self.yaw_anchor
-                                            + r2.apply(self.camera - self.pitch_anchor))
-        return (r1 * r2).as_matrix(), camera
+        return _camera_pose(self, hj1, hj2)
+
+
+@lru_cache(maxsize=256)  # the head mostly holds still: the same angles every cycle
+def _camera_pose(n: Neck, hj1: float, hj2: float) -> tuple[np.ndarray, np.ndarray]:
+    r1 = Rotation.from_rotvec(hj1 * n.yaw_axis).as_matrix()
+    r2 = Rotation.from_rotvec(hj2 * n.pitch_axis).as_matrix()
+    camera = n.yaw_anchor + r1 @ (n.pitch_anchor - n.yaw_anchor + r2 @ (n.camera - n.pitch_anchor))
+    return r1 @ r2, camera
 
 
 @cache
@@ -110,11 +117,13 @@ def level_frame(tilt: tuple[float, float] | None) -> np.ndarray:
     """Rows: the level forward, left and up axes in server torso coordinates, from the torso's
     (pitch, roll) in paper signs (:func:`agent.world.imu.torso_tilt`); upright when unknown."""
     pitch, roll = tilt if tilt is not None else (0.0, 0.0)
-    up = np.array([-math.tan(roll), -math.tan(pitch), 1.0])  # ACC direction: (ax, ay, az) ∝ this
-    up /= np.linalg.norm(up)
-    fwd = np.array([0.0, 1.0, 0.0]) - up[1] * up
-    fwd /= np.linalg.norm(fwd)
-    return np.stack([fwd, np.cross(up, fwd), up])
+    ux, uy, uz = -math.tan(roll), -math.tan(pitch), 1.0  # ACC direction: (ax, ay, az) ∝ this
+    n = math.sqrt(ux * ux + uy * uy + uz * uz)
+    ux, uy, uz = ux / n, uy / n, uz / n
+    fx, fy, fz = -uy * ux, 1.0 - uy * uy, -uy * uz  # torso forward (0, 1, 0) less its up part
+    n = math.sqrt(fx * fx + fy * fy + fz * fz)
+    fx, fy, fz = fx / n, fy / n, fz / n
+    return np.array([[fx, fy, fz], [uy * fz - uz * fy, uz * fx - ux * fz, ux * fy - uy * fx], [ux, uy, uz]])
 
 
 def local_points(pols: list[Polar], hj1: float, hj2: float,
@@ -145,6 +154,14 @@ def _head_angles(p: Perception) -> tuple[float, float]:
     return p.joints.get("hj1", 0.0), p.joints.get("hj2", 0.0)
 
 
+@lru_cache(maxsize=8)
+def _ball_model(dt: float, decay: float, q_acc: float) -> tuple[np.ndarray, np.ndarray]:
+    """Transition matrix and process noise of the ball over ``dt`` (constant velocity, decaying)."""
+    F = np.array([[1, 0, dt, 0], [0, 1, 0, dt], [0, 0, decay, 0], [0, 0, 0, decay]])
+    G = np.array([[dt * dt / 2, 0], [0, dt * dt / 2], [dt, 0], [0, dt]])
+    return F, q_acc ** 2 * (G @ G.T)
+
+
 class BallFilter:
     """Constant-velocity Kalman filter of the ball on the field (x, y, vx, vy)."""
 
@@ -159,11 +176,9 @@ class BallFilter:
     def predict(self, dt: float = CYCLE) -> None:
         if self.x is None:
             return
-        d = self.ROLL_DECAY
-        F = np.array([[1, 0, dt, 0], [0, 1, 0, dt], [0, 0, d, 0], [0, 0, 0, d]])
-        G = np.array([[dt * dt / 2, 0], [0, dt * dt / 2], [dt, 0], [0, dt]])
+        F, Q = _ball_model(dt, self.ROLL_DECAY, self.Q_ACC)
         self.x = F @ self.x
-        self.P = F @ self.P @ F.T + (self.Q_ACC ** 2) * (G @ G.T)
+        self.P = F @ self.P @ F.T + Q
 
     def correct(self, xy: np.ndarray, sigma: float, time: float | None) -> None:
         if self.x is None:
@@ -220,7 +235,7 @@ class Localisation:
         c, s = math.cos(th), math.sin(th)
         dx, dy = odometry
         self.x = self.x + np.array([c * dx - s * dy, s * dx + c * dy, yaw_rate * dt])
-        self.P = self.P + np.diag([Q_POS ** 2, Q_POS ** 2, Q_HEADING ** 2])
+        self.P += _Q
 
     def _update_tilt(self, p: Perception) -> tuple[float, float] | None:
         acc = torso_tilt(p)
