@@ -56,7 +56,7 @@ class Spec:
 
 #: Settings keys measured in degrees in the files.
 _DEG_KEYS = {"omega_max", "pitch_min", "pitch_max", "accel_omega", "trunk_pitch", "max_correction",
-             "fall_angle"}
+             "fall_angle", "trim_threshold"}
 
 
 def _ranged(section: str) -> dict[str, Spec]:

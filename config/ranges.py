@@ -47,6 +47,8 @@ BALANCE: dict[str, tuple[float, float]] = {
     "damp_roll_ankle": (-3.0, 3.0),
     "damp_roll_hip": (-3.0, 3.0),
     "heading_gain": (0.0, 5.0),
+    "trim_threshold": (0.0, _deg(10.0)),
+    "trim_max": (0.0, 5.0),
     "max_correction": (0.0, _deg(45.0)),
     "fall_angle": (_deg(10.0), _deg(90.0)),
 }

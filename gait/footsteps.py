@@ -192,6 +192,14 @@ def paper_plan(name: str, cfg: GaitConfig, geo: Geometry) -> WalkPlan:
     return WalkPlan(name, right, left, phases, phases[-1].t1 + cfg.settle)
 
 
+def rotate_about(pose: Pose, pivot: tuple[float, float], angle: float) -> Pose:
+    """``pose`` turned by ``angle`` (rad) about the ground point ``pivot`` (e.g. a footstep
+    re-aimed when the robot turned less than planned)."""
+    c, s = math.cos(angle), math.sin(angle)
+    dx, dy = pose.x - pivot[0], pose.y - pivot[1]
+    return Pose(pivot[0] + c * dx - s * dy, pivot[1] + s * dx + c * dy, pose.yaw + angle)
+
+
 def plan_from_steps(name: str, cfg: GaitConfig, geo: Geometry, right: Pose, left: Pose,
                     steps: list[tuple[Side, Pose]]) -> WalkPlan:
     """A scripted walk from any list of (side, target pose); sides must alternate."""

@@ -37,13 +37,16 @@ from gait.footsteps import (
     INF,
     ORIGIN,
     Command,
+    Footstep,
     Geometry,
     OmniPlanner,
     Phase,
     Pose,
+    Side,
     WalkPlan,
     check_command,
     paper_plan,
+    phases_from_steps,
 )
 from gait.preview import PreviewController, PreviewGains, preview_gains
 from gait.swing import swing_pose
@@ -143,12 +146,18 @@ class GaitFrame:
 
 
 class _Scripted:
-    """Phase source of a fixed :class:`WalkPlan`."""
+    """Phase source of a :class:`WalkPlan` (steps may be appended once it stands)."""
 
     def __init__(self, plan: WalkPlan) -> None:
-        self.phases: list[Phase] = list(plan.phases)
+        self._start = (plan.start_right, plan.start_left)
+        self.version = -1
+        self.set(list(plan.phases))
+
+    def set(self, phases: list[Phase]) -> None:
+        """Take ``phases`` as the plan (the feet after each phase follow)."""
+        self.phases: list[Phase] = phases
         feet = []
-        right, left = plan.start_right, plan.start_left
+        right, left = self._start
         for p in self.phases:
             if p.swing == "right" and p.swing_to is not None:
                 right = p.swing_to
@@ -156,8 +165,7 @@ class _Scripted:
                 left = p.swing_to
             feet.append((right, left))
         self._feet = feet
-        self._start = (plan.start_right, plan.start_left)
-        self.version = 0
+        self.version += 1
 
     def feet_before(self, i: int) -> tuple[Pose, Pose]:
         return self._feet[i - 1] if i > 0 else self._start
@@ -235,9 +243,11 @@ class WalkGenerator:
         self.strict_limits = strict_limits
         self._check_pitch(trunk_pitch)
         self.pitch = float(trunk_pitch)
+        #: the last frame of the scripted plan as validated (before any :meth:`retarget`)
+        self.nominal_end: GaitFrame | None = None
         if plan is not None:
             if validate and mode != "none":
-                _dry_run(self.res, mode, plan, trunk_pitch, strict_limits)
+                self.nominal_end = _dry_run(self.res, mode, plan, trunk_pitch, strict_limits)
             self._src: _Scripted | _Omni = _Scripted(plan)
             self._planner: OmniPlanner | None = None
         else:
@@ -304,6 +314,46 @@ class WalkGenerator:
             return self.t > self.plan.end_time + 1e-9
         return self.standing
 
+    @property
+    def pending_steps(self) -> tuple[Footstep, ...]:
+        """Scripted plans: the steps whose swing starts after the next frame (re-aimable)."""
+        if not isinstance(self._src, _Scripted):
+            return ()
+        return tuple(Footstep(p.swing, p.swing_to, p.t1, p.t2) for p in self._src.phases
+                     if p.swing is not None and p.swing_to is not None and p.t1 > self.t + 1e-9)
+
+    def final_feet(self) -> tuple[Pose, Pose]:
+        """(right, left) footprints after every step planned so far."""
+        return self._src.feet_before(len(self._src.phases))
+
+    @property
+    def standing_since(self) -> float | None:
+        """Time the ZMP is back at the centre for good (None while steps are still planned)."""
+        last = self._src.phases[-1]
+        return last.t1 if last.t2 == INF else None
+
+    def append_steps(self, steps: Sequence[tuple[Side, Pose]], lead_in: float = 0.1) -> None:
+        """Scripted plans, once standing: walk ``steps`` (alternating sides) from the next frame
+        on, e.g. a closed-loop heading trim; the plan's end moves accordingly."""
+        src, plan = self._src, self.plan
+        since = self.standing_since
+        if not isinstance(src, _Scripted) or plan is None:
+            raise GaitError("append_steps needs a scripted generator (a plan)")
+        if since is None or self.t < since - 1e-9:
+            raise GaitError("append_steps: the plan must be standing (past its last sway)")
+        for a, b in zip(steps, steps[1:], strict=False):
+            if a[0] == b[0]:
+                raise GaitError("footstep sides must alternate")
+        for _, p in steps:
+            if not all(math.isfinite(v) for v in (p.x, p.y, p.yaw)):
+                raise GaitError(f"append_steps: non-finite pose {p!r}")
+        right, left = src.feet_before(len(src.phases))
+        cfg = replace(self.cfg, lead_in=lead_in)
+        fresh = phases_from_steps(cfg, self.res.geo, right, left, list(steps), self.t)
+        phases = src.phases[:-1] + [replace(src.phases[-1], t2=self.t)] + fresh
+        src.set(phases)
+        self.plan = replace(plan, phases=tuple(phases), end_time=phases[-1].t1 + self.cfg.settle)
+
     def _check_pitch(self, pitch: float) -> None:
         c = self.cfg
         if not (math.isfinite(pitch) and c.pitch_min - 1e-12 <= pitch <= c.pitch_max + 1e-12):
@@ -324,8 +374,10 @@ class WalkGenerator:
         else:
             keep = self._ref_j0 + ref.shape[0] - j  # samples of the buffer still ahead
             if self._ref_version != src.version:
-                dirty = src.take_dirty() if isinstance(src, _Omni) else -INF
-                keep = min(keep, max(0, math.floor(dirty / dt + 1e-9) - j))
+                if isinstance(src, _Omni):
+                    keep = min(keep, max(0, math.floor(src.take_dirty() / dt + 1e-9) - j))
+                else:  # a retargeted plan: sample it afresh
+                    keep = 0
         if keep < need:
             total = need + self._chunk
             fresh = sample_zmp(src.phases, (j + keep + np.arange(total - keep)) * dt)
@@ -593,8 +645,9 @@ def _run(res: Resolved, mode: str, plan: WalkPlan, trunk_pitch: PitchInput,
 
 
 def _dry_run(res: Resolved, mode: str, plan: WalkPlan, trunk_pitch: PitchInput,
-             strict_limits: bool) -> None:
-    _run(res, mode, plan, trunk_pitch, strict_limits)
+             strict_limits: bool) -> GaitFrame | None:
+    frames = _run(res, mode, plan, trunk_pitch, strict_limits)
+    return frames[-1] if frames else None
 
 
 def run_walk(plan: WalkPlan, model: Any = "3dssl", mode: Mode = "coupled",

@@ -7,6 +7,7 @@ rcssserver3d joint targets → latency-compensated P law → joint velocities.
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from dataclasses import dataclass
 from typing import Protocol
@@ -17,6 +18,7 @@ from agent.skills.balance import Balance
 from agent.skills.motion import Servo, smooth_step
 from agent.world import World
 from gait import GaitFrame, Pose, WalkGenerator
+from gait.footsteps import rotate_about
 from naohip import paper_to_server, solve_independent
 
 SETTLE_CYCLES = 50  # ramp from the current pose into the gait's start pose (1 s)
@@ -49,6 +51,44 @@ class Schedule(Protocol):
     def finished(self, gen: WalkGenerator) -> bool: ...
 
 
+TRIM_WAIT = 0.2  # s standing (ZMP back at the centre) before the heading is measured
+
+
+class HeadingTrim:
+    """Closed-loop heading of a scripted walk: once the plan stands, the gyro heading is compared
+    with the plan's; if it is off by more than ``threshold`` (rad), two steps in place turn both
+    feet by the error about their midpoint, then it checks again (at most ``max_trims`` trims).
+
+    Why: on rcssserver3d the stance foot slips back in yaw under each turning step (the 60° turn
+    ended 5-7° short); the gyro heading agrees with the ground truth to 0.01°. Re-aiming the
+    remaining steps mid-walk did worse: the heading is not observable while the torso still
+    lags the plan, and a larger turning step slips more than in proportion."""
+
+    def __init__(self, gen: WalkGenerator, psi0: float, threshold: float, max_trims: int) -> None:
+        self.threshold, self.max_trims = threshold, max_trims
+        end = gen.nominal_end
+        self.goal = end.trunk[3] - psi0 if end is not None else None  # planned turn (rad)
+        self.errors: list[float] = []  # heading error (rad) at each check, for reports
+        self._over = False
+
+    def update(self, gen: WalkGenerator, yaw: float) -> None:
+        """Check once the plan has stood for :data:`TRIM_WAIT`; append the trim steps if needed."""
+        since = gen.standing_since
+        if (self._over or self.goal is None or since is None or gen.t < since + TRIM_WAIT
+                or gen.done or not math.isfinite(yaw)):
+            return
+        e = math.remainder(self.goal - yaw, 2 * math.pi)
+        self.errors.append(e)
+        if abs(e) <= self.threshold or len(self.errors) > self.max_trims:
+            self._over = True
+            return
+        right, left = gen.final_feet()
+        mid = (0.5 * (right.x + left.x), 0.5 * (right.y + left.y))
+        first, second = ("left", "right") if e > 0 else ("right", "left")  # open the turn first
+        feet = {"right": rotate_about(right, mid, e), "left": rotate_about(left, mid, e)}
+        gen.append_steps([(first, feet[first]), (second, feet[second])])
+
+
 class WalkSession:
     """Drives one robot through a walk of a :class:`gait.WalkGenerator`, cycle by cycle.
 
@@ -73,6 +113,11 @@ class WalkSession:
         self._first_targets = self._targets(self._first)
         self._last: tuple[dict[str, float], GaitFrame | None] = (self._first_targets, self._first)
         self._end = 0
+        self._world: World | None = None
+        g = balance.g if balance is not None else None
+        self.trim = (HeadingTrim(gen, self._first.trunk[3], g.trim_threshold, int(g.trim_max))
+                     if g is not None and g.trim_max > 0 and schedule is None and gen.plan is not None
+                     else None)
         self.walk_started_at: int | None = None
         self.gait_ended_at: int | None = None
 
@@ -111,6 +156,9 @@ class WalkSession:
             return tgt, None
         if self.schedule is not None:
             self.schedule.update(self.gen)
+        w = self._world
+        if self.trim is not None and w is not None and self.walk_started_at is not None:
+            self.trim.update(self.gen, w.imu.yaw)
         if not self._gait_over():
             f = self.gen.step()
             self._last = (self._targets(f), f)
@@ -135,6 +183,7 @@ class WalkSession:
     def act(self, world: World) -> Action:
         """Joint velocities for this cycle (nothing once fallen)."""
         p = world.p
+        self._world = world
         if self._start_pose is None:
             self._start_pose = dict(p.joints)
         if world.fall.fallen:
@@ -180,6 +229,7 @@ class WalkSession:
     def planned_displacement(self) -> tuple[float, float, float]:
         """(dx, dy, dyaw) of the trunk from the gait's first to its last frame, in the start frame."""
         x0, y0, _, a0 = self._first.trunk
-        x1, y1, _, a1 = self._last[1].trunk if self._last[1] is not None else self._first.trunk
+        end = self.gen.nominal_end or self._last[1]  # the plan as given, before any heading trim
+        x1, y1, _, a1 = end.trunk if end is not None else self._first.trunk
         d = Pose(x0, y0, a0).relative(Pose(x1, y1, a1))
         return d.x, d.y, d.yaw

@@ -54,7 +54,8 @@ class Imu:
     def __init__(self) -> None:
         self.tilt: tuple[float, float] | None = None  # this cycle's (pitch, roll), None if unknown
         self.tilt_lp: tuple[float, float] | None = None  # low-passed (pitch, roll)
-        self.yaw = 0.0  # torso yaw integrated from the gyro since zero_heading (rad)
+        self.yaw = 0.0  # heading (about the world vertical) integrated from the gyro since zero_heading (rad)
+        self._up: tuple[float, float, float] | None = None  # low-passed ACC direction: world up, torso axes
         self._yaws: deque[float] = deque(maxlen=HEADING_WINDOW)
         self.acc: deque[tuple[float, float, float]] = deque(maxlen=ACC_WINDOW)
         #: :attr:`mean_yaw` before this cycle's gyro reading (what the heading hold acts on: it
@@ -65,6 +66,7 @@ class Imu:
         """Fold in one perception (called once per cycle by the world)."""
         if p.accel is not None:
             self.acc.append(p.accel.vector)
+            self._fold_up(p.accel.vector)
         t = self.tilt = torso_tilt(p)
         if t is not None:
             lp = self.tilt_lp
@@ -73,9 +75,26 @@ class Imu:
         self.mean_yaw_before = self.mean_yaw
         self._integrate(p)
 
+    def _fold_up(self, v: tuple[float, float, float]) -> None:
+        n = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+        if not math.isfinite(n) or n < 1.0:
+            return
+        u = (v[0] / n, v[1] / n, v[2] / n)
+        lp, a = self._up, TILT_LOW_PASS
+        self._up = u if lp is None else tuple(x + a * (y - x) for x, y in zip(lp, u, strict=True))  # type: ignore[assignment]
+
     def _integrate(self, p: Perception) -> None:
+        """Heading rate = the gyro's rate about the world vertical (the torso's z axis only when
+        upright: a trunk pitched by η would see a turn cos η times too small)."""
         if p.gyro is not None:
-            self.yaw += p.gyro.rad_s[2] * CYCLE
+            g = p.gyro.rad_s
+            u = self._up
+            if u is None:
+                rate = g[2]
+            else:
+                n = math.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
+                rate = (g[0] * u[0] + g[1] * u[1] + g[2] * u[2]) / n if n > 0.5 else g[2]
+            self.yaw += rate * CYCLE
             self._yaws.append(self.yaw)
 
     def zero_heading(self, p: Perception) -> None:
