@@ -9,6 +9,9 @@ import pytest
 
 import gait
 import naohip
+from gait import GaitConfig, WalkGenerator, paper_plan, resolve
+from gait.errors import GaitError
+from gait.footsteps import rotate_about
 from tests.gait.helpers import fk_feet_world, max_abs_diff_angle, zmp_margins
 from tests.gait.test_paper_walks import check_com_continuity
 
@@ -81,3 +84,28 @@ def test_paper_generator_is_the_per_cycle_form_of_paper_walk() -> None:
         frames.append(gen.step())
     r = gait.paper_walk("sideways", math.radians(20.0), model="rcss0")
     assert tuple(frames) == r.frames
+
+
+def test_append_steps_walks_a_trim_after_the_plan_stands() -> None:
+    """A scripted plan, once standing, takes two more steps (a heading trim) and ends there;
+    before it stands, or with sides not alternating, it refuses with a typed error."""
+    cfg = GaitConfig()
+    gen = WalkGenerator("rcss0", cfg, plan=paper_plan("forward", cfg, resolve(cfg, "rcss0").geo))
+    right, left = gen.final_feet()
+    with pytest.raises(GaitError):
+        gen.append_steps([("left", left)])
+    while gen.standing_since is None or gen.t < gen.standing_since:
+        gen.step()
+    mid = (0.5 * (right.x + left.x), 0.5 * (right.y + left.y))
+    turn = math.radians(5.0)
+    r2, l2 = rotate_about(right, mid, turn), rotate_about(left, mid, turn)
+    with pytest.raises(GaitError):
+        gen.append_steps([("left", l2), ("left", l2)])
+    end0 = gen.plan.end_time
+    gen.append_steps([("left", l2), ("right", r2)])
+    assert gen.plan.end_time > end0 and not gen.done
+    f = gen.step()
+    while not gen.done:
+        f = gen.step()
+    assert f.right_foot[3] == pytest.approx(turn) and f.left_foot[3] == pytest.approx(turn)
+    assert f.trunk[3] == pytest.approx(turn, abs=1e-3)
