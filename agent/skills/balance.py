@@ -30,7 +30,7 @@ class BalanceGains:
     damp_roll_ankle: float = 0.0
     damp_roll_hip: float = 0.0
     heading_gain: float = 0.0
-    trim_threshold: float = math.radians(0.5)  # scripted walks: heading error that gets trimmed
+    trim_threshold: float = math.radians(2.0)  # scripted walks: heading error that gets trimmed
     trim_max: float = 0.0  # trims (pairs of steps in place) at most; 0: none
     max_correction: float = math.radians(10.0)
     fall_angle: float = math.radians(50.0)

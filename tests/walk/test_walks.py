@@ -43,9 +43,8 @@ PLANNED = {"forward": (0.1, 0.0, 0.0), "sideways": (0.0, 0.1, 0.0), "turn": (Non
 @pytest.mark.parametrize("name", ["forward", "sideways", "turn"])
 def test_paper_walk_type0_coupled(request: pytest.FixtureRequest, server: ServerUnderTest, name: str,
                                   pitch: float) -> None:
-    if name == "turn":
-        xfail_on_rcss(request, server, f"issue #12: the turn falls short on rcssserver3d: "
-                      f"{'54.6° (5.4°' if pitch == 0 else '53.1° (6.9°'} off) of 60° at η = {pitch:.0f}°")
+    # the turn: on rcssserver3d the stance foot slips back in yaw (54.6° / 53.1° of 60° open
+    # loop); the walk's closed-loop heading trim (gyro, [balance] trim_*) brings it within 1°
     r = run_walk(WalkSpec(name=name, trunk_pitch=math.radians(pitch)), *server.addr, robot_type=0)
     dx, dy, dyaw = PLANNED[name]  # the plan itself is the paper's walk (section 5)
     if dx is not None:
