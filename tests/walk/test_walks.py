@@ -78,10 +78,9 @@ def test_other_types_walk_omnidirectionally_at_speed(request: pytest.FixtureRequ
     assert r.measured[0] >= 3.0
 
 
-def test_independent_mode_walks(request: pytest.FixtureRequest, server: ServerUnderTest) -> None:
+def test_independent_mode_walks(server: ServerUnderTest) -> None:
     """Each hip free. (At η = 20° this mode needs θ1 up to +5°, beyond the server's +1° stop, which
     is why the coupled solution is the default: it keeps the shared joint inside its range.)"""
-    xfail_on_rcss(request, server, "issue #12: the turn falls short on rcssserver3d: 54.7° (5.3° off) of 60°")
     r = run_walk(WalkSpec(name="turn", mode="independent"), *server.addr)
     _check_scripted(r, "turn η=0° independent hips", YAW_TOL_INDEPENDENT)
 
