@@ -158,7 +158,7 @@ class WalkSession:
             self.schedule.update(self.gen)
         w = self._world
         if self.trim is not None and w is not None and self.walk_started_at is not None:
-            self.trim.update(self.gen, w.imu.yaw)
+            self.trim.update(self.gen, w.imu.heading)
         if not self._gait_over():
             f = self.gen.step()
             self._last = (self._targets(f), f)

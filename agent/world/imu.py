@@ -14,6 +14,9 @@ from agent.comm.perception import Perception
 
 CYCLE = 0.02
 TILT_LOW_PASS = 0.2  # per cycle: ACC is a finite difference, noisy on every foot impact
+#: per cycle, for the world's vertical in :attr:`Imu.heading`: slow (~1 s), so the sway
+#: accelerations of walking (in step with the roll and pitch rates) do not leak in as a drift
+UP_LOW_PASS = 0.02
 HEADING_WINDOW = 24  # cycles (two steps): the yaw swings within each step
 ACC_WINDOW = 10  # cycles of ACC readings kept for "which side does it lie on"
 
@@ -54,8 +57,11 @@ class Imu:
     def __init__(self) -> None:
         self.tilt: tuple[float, float] | None = None  # this cycle's (pitch, roll), None if unknown
         self.tilt_lp: tuple[float, float] | None = None  # low-passed (pitch, roll)
-        self.yaw = 0.0  # heading (about the world vertical) integrated from the gyro since zero_heading (rad)
-        self._up: tuple[float, float, float] | None = None  # low-passed ACC direction: world up, torso axes
+        self.yaw = 0.0  # torso yaw integrated from the gyro since zero_heading (rad)
+        #: the same about the world vertical (the torso's z rate alone is cos η short when the
+        #: trunk is pitched by η): what a scripted walk's heading trim compares with its plan
+        self.heading = 0.0
+        self._up: tuple[float, float, float] | None = None  # slow ACC direction: world up, torso axes
         self._yaws: deque[float] = deque(maxlen=HEADING_WINDOW)
         self.acc: deque[tuple[float, float, float]] = deque(maxlen=ACC_WINDOW)
         #: :attr:`mean_yaw` before this cycle's gyro reading (what the heading hold acts on: it
@@ -80,26 +86,23 @@ class Imu:
         if not math.isfinite(n) or n < 1.0:
             return
         u = (v[0] / n, v[1] / n, v[2] / n)
-        lp, a = self._up, TILT_LOW_PASS
-        self._up = u if lp is None else tuple(x + a * (y - x) for x, y in zip(lp, u, strict=True))  # type: ignore[assignment]
+        lp, a = self._up, UP_LOW_PASS
+        self._up = u if lp is None else (lp[0] + a * (u[0] - lp[0]), lp[1] + a * (u[1] - lp[1]),
+                                         lp[2] + a * (u[2] - lp[2]))
 
     def _integrate(self, p: Perception) -> None:
-        """Heading rate = the gyro's rate about the world vertical (the torso's z axis only when
-        upright: a trunk pitched by η would see a turn cos η times too small)."""
         if p.gyro is not None:
             g = p.gyro.rad_s
-            u = self._up
-            if u is None:
-                rate = g[2]
-            else:
-                n = math.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
-                rate = (g[0] * u[0] + g[1] * u[1] + g[2] * u[2]) / n if n > 0.5 else g[2]
-            self.yaw += rate * CYCLE
+            self.yaw += g[2] * CYCLE
             self._yaws.append(self.yaw)
+            u = self._up
+            n = math.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]) if u is not None else 0.0
+            rate = (g[0] * u[0] + g[1] * u[1] + g[2] * u[2]) / n if u is not None and n > 0.5 else g[2]
+            self.heading += rate * CYCLE
 
     def zero_heading(self, p: Perception) -> None:
         """Start the heading at 0 with this cycle's gyro reading (the yaw of a walk)."""
-        self.yaw = self.mean_yaw_before = 0.0
+        self.yaw = self.mean_yaw_before = self.heading = 0.0
         self._yaws.clear()
         self._integrate(p)
 

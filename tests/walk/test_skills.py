@@ -56,7 +56,6 @@ def test_torso_tilt_signs() -> None:
 def test_tilt_low_pass_and_heading() -> None:
     w = _world(_p(0.0), _p(0.1))
     assert w.imu.tilt_lp == pytest.approx((0.2 * 0.1, 0.0))  # one step of the 0.2 low-pass
-    w = _world(_p(0.0))  # upright: the heading rate is the gyro's z rate
     w.imu.zero_heading(_p(gyro_deg=(0.0, 0.0, 10.0)))
     for _ in range(9):
         w.update(_p(gyro_deg=(0.0, 0.0, 10.0)))
@@ -69,14 +68,16 @@ def test_tilt_low_pass_and_heading() -> None:
 @pytest.mark.parametrize("eta_deg", [0.0, 20.0, -10.0])
 def test_heading_is_about_the_world_vertical(eta_deg: float) -> None:
     """A torso pitched by η turning at ω about the world vertical sees (0, -ω sin η, ω cos η) on
-    its gyro (server axes); the heading must still advance at ω (not ω cos η)."""
+    its gyro (server axes); the heading must still advance at ω."""
     eta, omega = math.radians(eta_deg), 30.0
     gyro = (0.0, -omega * math.sin(eta), omega * math.cos(eta))
     w = _world(*[_p(eta) for _ in range(60)])  # the ACC direction settles
     w.imu.zero_heading(_p(eta, gyro_deg=gyro))
     for _ in range(49):
         w.update(_p(eta, gyro_deg=gyro))
-    assert math.degrees(w.imu.yaw) == pytest.approx(omega * 50 * 0.02, rel=1e-3)
+    assert math.degrees(w.imu.heading) == pytest.approx(omega * 50 * 0.02, rel=1e-3)
+    # the torso-z yaw (the omnidirectional heading hold's) is cos η of it
+    assert math.degrees(w.imu.yaw) == pytest.approx(omega * 50 * 0.02 * math.cos(eta), rel=1e-3)
 
 
 def test_fall_detector_needs_five_cycles_and_tells_the_side() -> None:
