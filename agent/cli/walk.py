@@ -30,6 +30,8 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--vy", type=float, default=0.0, help="omnidirectional: leftward speed, m/s")
     p.add_argument("--omega", type=float, default=0.0, help="omnidirectional: turn rate, deg/s")
     p.add_argument("--seconds", type=float, default=5.0, help="omnidirectional: walking time, s")
+    p.add_argument("--start", metavar="X,Y,DEG", help="beam pose before the walk (m, m, deg heading; "
+                   "default: the configured beam pose, long walks deep in the own half)")
     p.add_argument("--config", metavar="FILE.toml", help="settings overriding config/*.toml")
     p.add_argument("--plot", metavar="FILE.png", help="write CoM/ZMP/feet/θ1/φ^R over time")
     p.add_argument("--json", action="store_true", help="print one JSON object as the last line")
@@ -43,6 +45,17 @@ def _server(text: str) -> tuple[str, int]:
     return host, int(port)
 
 
+def _start(text: str) -> tuple[float, float, float]:
+    parts = text.split(",")
+    try:
+        x, y, deg = (float(v) for v in parts)
+    except ValueError:
+        raise ValueError(f"--start must be X,Y,DEG (three numbers), got {text!r}") from None
+    if not all(math.isfinite(v) for v in (x, y, deg)):
+        raise ValueError(f"--start must be finite, got {text!r}")
+    return x, y, math.radians(deg)
+
+
 def run(args: argparse.Namespace) -> int:
     """Walk a scripted or omnidirectional walk; report displacement and rotation against the plan."""
     omni = args.walk is None
@@ -54,7 +67,8 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--seconds must be in (0, 600], got {args.seconds}")
     settings = load_settings(args.type, args.config)
     spec = WalkSpec(None if omni else args.walk, args.vx, args.vy, math.radians(args.omega),
-                    args.seconds, None if args.pitch is None else math.radians(args.pitch), args.mode)
+                    args.seconds, None if args.pitch is None else math.radians(args.pitch), args.mode,
+                    _start(args.start) if args.start else None)
     quiet = args.json
     say = (lambda m: print(m, file=sys.stderr)) if quiet else print
     what = args.walk or f"omnidirectional vx {args.vx} m/s vy {args.vy} m/s omega {args.omega} deg/s"

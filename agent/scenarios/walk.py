@@ -44,6 +44,7 @@ class WalkSpec:
     seconds: float = 0.0
     trunk_pitch: float | None = None  # rad; None: 0 for the paper's walks, [gait] omni_pitch otherwise
     mode: str = "coupled"
+    start: tuple[float, float, float] | None = None  # beam pose (x, y in m, heading in rad); None: default
 
 
 @dataclass(frozen=True, slots=True)
@@ -256,10 +257,20 @@ def start_position(spec: WalkSpec, robot: Any) -> tuple[float, float, float, boo
     """Beam pose (x, y, heading) and whether to switch to PlayOn for the walk.
 
     Before kick-off rcssserver3d moves any robot reaching into the opponents' half back to
-    x = −2.5 (PROTOCOL §14); the configured beam pose serves for short walks, long
+    x = −2.5 (PROTOCOL §14); a ``spec.start`` is taken as given (PlayOn if the walk could leave
+    the own half); else the configured beam pose serves for short walks, long
     omnidirectional walks start deep in the own half, off the ball's line, and those that do not
     fit there run in PlayOn.
     """
+    if spec.start is not None:
+        x, y, a = spec.start
+        half = field_geometry().half_length
+        if not (all(math.isfinite(v) for v in spec.start) and abs(x) <= half and abs(a) <= math.pi):
+            raise AgentError(f"start pose {spec.start!r} must be finite, on the field (|x| <= {half} m), "
+                             "heading within ±180°")
+        reach = math.hypot(spec.vx, spec.vy) * spec.seconds
+        # leaving the own half (beyond the centre margin) before kick-off gets it pulled back
+        return x, y, a, x + reach > -CENTRE_MARGIN
     x, y, a = float(robot["beam_x"]), float(robot["beam_y"]), float(robot["beam_angle"])
     if spec.name is not None:
         return x, y, a, False
