@@ -13,7 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from agent.comm.connection import Connection
+from agent.comm.connection import Connection, CycleStats
 from agent.comm.trainer import Trainer
 from agent.errors import AgentError
 from agent.runtime import Player
@@ -60,6 +60,7 @@ class WalkReport:
     walk_seconds: float = 0.0
     records: tuple[CycleRecord, ...] = field(default=(), repr=False)
     got_up: bool | None = None  # after a fall: did the get-up motion bring it back upright?
+    stats: CycleStats | None = None  # the connection's counters (lost / late cycles) at the end
 
     def as_json(self) -> dict[str, Any]:
         def d(v: tuple[float, float, float] | None) -> dict[str, float] | None:
@@ -242,7 +243,7 @@ def run_walk(spec: WalkSpec, host: str, port: int, monitor_port: int, robot_type
         seconds = (player.perception.time or t0) - t0
         walk_s = 0.02 * ((session.gait_ended_at or session.k) - (session.walk_started_at or 0))
         return WalkReport(session.planned_displacement(), measured, fell, seconds, label,
-                          fall_side, walk_s, tuple(session.records), got_up)
+                          fall_side, walk_s, tuple(session.records), got_up, conn.stats)
     finally:
         conn.close()
         trainer.close()

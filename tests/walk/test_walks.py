@@ -8,10 +8,12 @@ of the robot's start pose, against the gait's plan.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import pytest
 
 from agent.scenarios.walk import WalkReport, WalkSpec, run_walk
+from agent.settings import load_settings
 
 from ..servers import ServerUnderTest, xfail_on_rcss
 
@@ -101,8 +103,6 @@ def test_fall_is_detected_and_the_robot_gets_up(request: pytest.FixtureRequest, 
     1.5 cm lift, upright trunk; the tuned [omni] swing walks it, bench_walk.py). It falls on its
     front; the runner reports the side, and the get-up (this fall needs a retry: the front motion
     leaves it on its back) brings it back upright."""
-    from agent.settings import load_settings
-
     xfail_on_rcss(request, server, "issue #12: on rcssserver3d the fall is detected but the front get-up "
                   "fails (still lying on its front)")
     paper_swing = {"omni.step_duration": 0.24, "omni.double_support_ratio": 0.1, "omni.swing_ramp": 0.0,
@@ -114,3 +114,17 @@ def test_fall_is_detected_and_the_robot_gets_up(request: pytest.FixtureRequest, 
     assert r.fell and r.fall_side in ("front", "back")
     assert any(f"fell on its {r.fall_side}" in line for line in lines)
     assert r.got_up is True
+
+
+@pytest.mark.rcss
+@pytest.mark.parametrize("name", ["forward", "turn"])
+def test_paper_walk_in_real_time_mode_on_rcss(start_rcss: Callable[..., ServerUnderTest], name: str) -> None:
+    """The competition setting: rcssserver3d in real-time mode, the agent without (syn). The walk
+    holds its tolerances and the connection loses no cycle (server time gaps)."""
+    srv = start_rcss(sync=False)
+    settings = load_settings(0, overrides={"server.sync": False})
+    r = run_walk(WalkSpec(name=name), *srv.addr, robot_type=0, settings=settings)
+    _check_scripted(r, f"{name} η=0° type 0 on rcssserver3d, real-time mode")
+    assert r.stats is not None
+    print(f"connection: {r.stats}")
+    assert r.stats.lost == 0
