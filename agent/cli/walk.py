@@ -30,7 +30,8 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--vy", type=float, default=0.0, help="omnidirectional: leftward speed, m/s")
     p.add_argument("--omega", type=float, default=0.0, help="omnidirectional: turn rate, deg/s")
     p.add_argument("--seconds", type=float, default=5.0, help="omnidirectional: walking time, s")
-    p.add_argument("--start", metavar="X,Y,DEG", help="beam pose before the walk (m, m, deg heading; "
+    p.add_argument("--start", metavar="X,Y,DEG", help="beam pose before the walk (m, m, deg heading; write "
+                   "--start=-13,2,0 for a negative X; "
                    "default: the configured beam pose, long walks deep in the own half)")
     p.add_argument("--config", metavar="FILE.toml", help="settings overriding config/*.toml")
     p.add_argument("--plot", metavar="FILE.png", help="write CoM/ZMP/feet/θ1/φ^R over time")
