@@ -65,6 +65,21 @@ def test_tilt_low_pass_and_heading() -> None:
     assert w.imu.mean_yaw_before == pytest.approx(math.radians(10.0) * 0.02 * 5.0)
 
 
+@pytest.mark.parametrize("eta_deg", [0.0, 20.0, -10.0])
+def test_heading_is_about_the_world_vertical(eta_deg: float) -> None:
+    """A torso pitched by η turning at ω about the world vertical sees (0, -ω sin η, ω cos η) on
+    its gyro (server axes); the heading must still advance at ω."""
+    eta, omega = math.radians(eta_deg), 30.0
+    gyro = (0.0, -omega * math.sin(eta), omega * math.cos(eta))
+    w = _world(*[_p(eta) for _ in range(60)])  # the ACC direction settles
+    w.imu.zero_heading(_p(eta, gyro_deg=gyro))
+    for _ in range(49):
+        w.update(_p(eta, gyro_deg=gyro))
+    assert math.degrees(w.imu.heading) == pytest.approx(omega * 50 * 0.02, rel=1e-3)
+    # the torso-z yaw (the omnidirectional heading hold's) is cos η of it
+    assert math.degrees(w.imu.yaw) == pytest.approx(omega * 50 * 0.02 * math.cos(eta), rel=1e-3)
+
+
 def test_fall_detector_needs_five_cycles_and_tells_the_side() -> None:
     f = FallDetector(math.radians(50.0))
     for _ in range(4):
