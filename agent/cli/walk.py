@@ -34,6 +34,21 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="write CoM/ZMP/feet/θ1/φ^R over time")
     p.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     p.add_argument("--seed", type=int, default=0, help="embedded simulator seed")
+    p.add_argument("--start", metavar="X,Y,YAW", type=_start,
+                   help="beam pose: x, y in m, heading in deg (default: [robot] beam pose, or deep in "
+                        "the own half for long walks)")
+
+
+def _start(text: str) -> tuple[float, float, float]:
+    """``X,Y,YAW`` (m, m, deg) → beam pose (m, m, rad) inside the field."""
+    parts = text.split(",")
+    try:
+        x, y, yaw = (float(v) for v in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--start must be X,Y,YAW (m, m, deg), got {text!r}") from None
+    if not all(math.isfinite(v) for v in (x, y, yaw)) or not (-15.0 <= x <= 15.0 and -10.0 <= y <= 10.0):
+        raise argparse.ArgumentTypeError(f"--start {text!r}: x must be in [-15, 15], y in [-10, 10], finite")
+    return x, y, math.radians(yaw)
 
 
 def _server(text: str) -> tuple[str, int]:
@@ -54,7 +69,8 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--seconds must be in (0, 600], got {args.seconds}")
     settings = load_settings(args.type, args.config)
     spec = WalkSpec(None if omni else args.walk, args.vx, args.vy, math.radians(args.omega),
-                    args.seconds, None if args.pitch is None else math.radians(args.pitch), args.mode)
+                    args.seconds, None if args.pitch is None else math.radians(args.pitch), args.mode,
+                    args.start)
     quiet = args.json
     say = (lambda m: print(m, file=sys.stderr)) if quiet else print
     what = args.walk or f"omnidirectional vx {args.vx} m/s vy {args.vy} m/s omega {args.omega} deg/s"

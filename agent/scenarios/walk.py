@@ -44,6 +44,7 @@ class WalkSpec:
     seconds: float = 0.0
     trunk_pitch: float | None = None  # rad; None: 0 for the paper's walks, [gait] omni_pitch otherwise
     mode: str = "coupled"
+    start: tuple[float, float, float] | None = None  # beam pose x, y (m), heading (rad); None: automatic
 
 
 @dataclass(frozen=True, slots=True)
@@ -67,7 +68,8 @@ class WalkReport:
             return {"dx": round(v[0], 5), "dy": round(v[1], 5), "dyaw": round(math.degrees(v[2]), 3)}
 
         return {"planned": d(self.planned), "measured": d(self.measured), "fell": self.fell,
-                "seconds": round(self.seconds, 2), "server": self.server}
+                "seconds": round(self.seconds, 2), "walk_seconds": round(self.walk_seconds, 2),
+                "server": self.server}
 
     def json_line(self) -> str:
         return json.dumps(self.as_json())
@@ -261,6 +263,10 @@ def start_position(spec: WalkSpec, robot: Any) -> tuple[float, float, float, boo
     fit there run in PlayOn.
     """
     x, y, a = float(robot["beam_x"]), float(robot["beam_y"]), float(robot["beam_angle"])
+    if spec.start is not None:  # given: PlayOn unless the walk surely stays in the own half
+        x, y, a = spec.start
+        reach = math.hypot(spec.vx, spec.vy) * spec.seconds if spec.name is None else 1.0
+        return x, y, a, x + reach > -CENTRE_MARGIN
     if spec.name is not None:
         return x, y, a, False
     reach = math.hypot(spec.vx, spec.vy) * spec.seconds
