@@ -35,8 +35,8 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     p.add_argument("--seed", type=int, default=0, help="embedded simulator seed")
     p.add_argument("--start", metavar="X,Y,YAW", type=_start,
-                   help="beam pose: x, y in m, heading in deg (default: [robot] beam pose, or deep in "
-                        "the own half for long walks)")
+                   help="beam pose: x, y in m, heading in deg, e.g. --start=-13,-4,0 (default: [robot] beam "
+                        "pose, or deep in the own half for long walks)")
 
 
 def _start(text: str) -> tuple[float, float, float]:
