@@ -119,7 +119,7 @@ def optimise(task: Task, space: ParamSpace, out: str | Path, pool: Pool, budget:
         es = state["es"]
         np.random.set_state(state["np_random"])
         # keep the evaluations of finished generations only; a half-done one is drawn again
-        kept = [ln for ln in evals_path.read_text().splitlines() if ln and json.loads(ln)["gen"] < state["gen"]]
+        kept = [ln for ln in evals_path.read_text().splitlines() if ln and json.loads(ln)["gen"] <= state["gen"]]
         evals_path.write_text("".join(k + "\n" for k in kept))
         say(f"resuming {out} after generation {state['gen']} ({state['evaluations']} evaluations, "
             f"best {state['best_cost']:.6g})")
