@@ -70,6 +70,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--config", metavar="FILE.toml")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--server", metavar="HOST:PORT")
+    ap.add_argument("--monitor-port", type=int, help="accepted like nao3d walk's; the trial needs no monitor")
     args = ap.parse_args(argv)
     with ExitStack() as stack:
         if args.server:

@@ -30,6 +30,7 @@ class ServerSpec:
     kind: str = "embedded"
     host: str = ""
     port: int = 0
+    monitor_port: int | None = None  # external: default from the settings ([server] monitor_port)
 
     @staticmethod
     def parse(text: str) -> ServerSpec:
@@ -49,7 +50,8 @@ class ServerSpec:
         if self.kind == "embedded":
             return []
         if self.kind == "external":
-            return ["--server", f"{self.host}:{self.port}"]
+            mon = [] if self.monitor_port is None else ["--monitor-port", str(self.monitor_port)]
+            return ["--server", f"{self.host}:{self.port}", *mon]
         raise ServerSpecError("--server rcssserver3d needs a local rcssserver3d per evaluation, which this "
                               "tree cannot start yet (agent.rcss_local); run one and give --server HOST:PORT")
 
