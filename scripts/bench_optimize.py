@@ -41,8 +41,11 @@ def _jobs(server: ServerSpec, seconds: float, n: int) -> list[tuple[Job, str]]:
 
 
 def rate_local(jobs: list[tuple[Job, str]], workers: int, ray: bool = False) -> tuple[float, int]:
-    """(evaluations per minute, failed jobs) of the jobs through the optimiser's pool."""
+    """(evaluations per minute, failed jobs) of the jobs through the optimiser's pool (Ray's
+    start-up is not counted: a run pays it once)."""
     pool = RayPool("local", workers) if ray else LocalPool(workers)
+    if ray:
+        pool.run(jobs[:1], lambda _i, _r: None)  # warm: Ray's workers are up before the clock starts
     t0 = time.perf_counter()
     try:
         results = pool.run(jobs, lambda _i, _r: None)
