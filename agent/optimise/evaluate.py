@@ -15,14 +15,19 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from typing import Any
 
+from agent.errors import AgentError
+
 CONFIG_ARG = "{config}"  # placeholder in a job's argv for the candidate settings file
 DEFAULT_TIMEOUT = 300.0
+_LIVE: set[subprocess.Popen[str]] = set()  # running jobs of this process, for kill_running()
+_LIVE_LOCK = threading.Lock()
 
 
 @dataclass(frozen=True, slots=True)
@@ -72,11 +77,16 @@ def run_job(job: Job, config_text: str) -> JobResult:
                                     start_new_session=True)
         except OSError as e:
             return JobResult(False, None, f"cannot start {argv[0]}: {e}", time.monotonic() - t0)
+        with _LIVE_LOCK:
+            _LIVE.add(proc)
         try:
             out, err = proc.communicate(timeout=job.timeout)
         except subprocess.TimeoutExpired:
             _kill_group(proc)
             return JobResult(False, None, f"timed out after {job.timeout:g} s", time.monotonic() - t0)
+        finally:
+            with _LIVE_LOCK:
+                _LIVE.discard(proc)
         data = _last_json(out)
         if data is None:
             tail = (err.strip().splitlines() or ["no output"])[-1][:300]
@@ -100,6 +110,23 @@ def _kill_group(proc: subprocess.Popen[str]) -> None:
         except subprocess.TimeoutExpired:
             continue
     proc.communicate()
+
+
+def kill_running() -> None:
+    """End every job this process is running (and their simulators): on Ctrl-C or an error."""
+    with _LIVE_LOCK:
+        procs = list(_LIVE)
+    for proc in procs:
+        for sig in (signal.SIGTERM, signal.SIGKILL):
+            try:
+                os.killpg(proc.pid, sig)
+            except ProcessLookupError:
+                break
+            try:
+                proc.wait(timeout=5)
+                break
+            except subprocess.TimeoutExpired:
+                continue
 
 
 Runner = Callable[[Sequence[tuple[Job, str]], Callable[[int, JobResult], None]], list[JobResult]]
@@ -126,6 +153,11 @@ class LocalPool:
 
     def close(self) -> None:
         self._pool.shutdown(wait=True)
+
+    def cancel(self) -> None:
+        """Stop now: end the running jobs, drop the queued ones."""
+        self._pool.shutdown(wait=False, cancel_futures=True)
+        kill_running()
 
 
 class RayPool:
@@ -168,6 +200,10 @@ class RayPool:
         """Leave a cluster we joined running; shut down the private local one."""
         self.ray.shutdown()
 
+    def cancel(self) -> None:
+        """Stop now: Ray ends this driver's tasks (and their processes) when it disconnects."""
+        self.ray.shutdown()
 
-class OptimiseDependencyError(ImportError):
+
+class OptimiseDependencyError(AgentError, ImportError):
     """An optional dependency of ``nao3d optimize`` (cma, ray) is not installed."""

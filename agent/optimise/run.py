@@ -43,6 +43,8 @@ class Pool(Protocol):
 
     def close(self) -> None: ...
 
+    def cancel(self) -> None: ...
+
 
 @dataclass(frozen=True, slots=True)
 class Generation:
@@ -134,6 +136,7 @@ def optimise(task: Task, space: ParamSpace, out: str | Path, pool: Pool, budget:
         (out / META).write_text(json.dumps(meta, indent=1) + "\n")
         evals_path.write_text("")
     tty = sys.stderr.isatty()
+    finished_ok = False
     try:
         while state["evaluations"] + pop <= budget and not es.stop():
             gen = state["gen"] + 1
@@ -178,8 +181,12 @@ def optimise(task: Task, space: ParamSpace, out: str | Path, pool: Pool, budget:
             say(f"generation {gen}: best {costs[b]:.6g}, mean {np.mean(costs):.6g}, best so far "
                 f"{state['best_cost']:.6g} ({state['evaluations']}/{budget} evaluations"
                 f"{f', {failed} failed jobs' if failed else ''})")
+        finished_ok = True
     finally:
-        pool.close()
+        if finished_ok:
+            pool.close()
+        else:  # Ctrl-C or an error: the jobs of the half-done generation are drawn again on --resume
+            pool.cancel()
     if state["gen"] == 0:
         raise ValueError("no generation ran (budget too small?)")
     _write_best(out, space, task, state)

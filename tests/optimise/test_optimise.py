@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
 import tomllib
 from pathlib import Path
 
@@ -32,7 +34,11 @@ from agent.optimise import (
 from agent.optimise.tasks import analytic, walk_speed
 from agent.settings import load_settings
 
-cma = pytest.importorskip("cma", reason="cma is an optional extra: pip install -e '.[optimize]'")
+try:
+    import cma  # noqa: F401
+except ImportError:
+    cma = None
+needs_cma = pytest.mark.skipif(cma is None, reason="cma is an optional extra: pip install -e '.[optimize]'")
 
 PARAMS = {"omni": {"step_duration": [0.16, 0.26], "trunk_pitch": [4.0, 16.0]}}
 
@@ -73,6 +79,7 @@ def _files(out: Path) -> tuple[dict[str, dict[str, float]], list[dict[str, objec
     return best, lines
 
 
+@needs_cma
 def test_tiny_run_writes_results_and_resumes_to_the_same_result(tmp_path: Path) -> None:
     """2 parameters, 2 generations, 2 workers: uninterrupted, and 1 generation + resume."""
     space = _space()
@@ -98,11 +105,58 @@ def test_tiny_run_writes_results_and_resumes_to_the_same_result(tmp_path: Path) 
     assert [ln["unit"] for ln in _files(tmp_path / "part")[1]] == [ln["unit"] for ln in lines]
 
 
+class _Interrupted(LocalPool):
+    """Ctrl-C in the middle of generation 2: three of its jobs done, then KeyboardInterrupt."""
+
+    def __init__(self, workers: int) -> None:
+        super().__init__(workers)
+        self.calls = 0
+
+    def run(self, jobs, done):  # type: ignore[no-untyped-def]
+        self.calls += 1
+        if self.calls == 2:
+            super().run(jobs[:3], done)
+            raise KeyboardInterrupt
+        return super().run(jobs, done)
+
+
+@needs_cma
+def test_a_run_interrupted_mid_generation_resumes_to_the_same_result(tmp_path: Path) -> None:
+    space = _space()
+    whole = optimise(analytic(space), space, tmp_path / "whole", LocalPool(2), budget=18, seed=8, popsize=6)
+    with pytest.raises(KeyboardInterrupt):
+        optimise(analytic(space), space, tmp_path / "cut", _Interrupted(2), budget=18, seed=8, popsize=6)
+    assert len(_files(tmp_path / "cut")[1]) == 6  # generation 1 checkpointed, 2 not
+    resumed = optimise(analytic(space), space, tmp_path / "cut", LocalPool(2), budget=18, seed=8, popsize=6,
+                       resume=True)
+    assert [h.gen for h in resumed.history] == [1, 2, 3]
+    assert resumed.best_unit == whole.best_unit and resumed.history == whole.history
+    def key(out: Path) -> list[tuple[object, ...]]:
+        return [(ln["gen"], ln["i"], ln["unit"], ln["cost"]) for ln in _files(out)[1]]
+
+    assert key(tmp_path / "cut") == key(tmp_path / "whole")  # same candidates, each once
+
+
+def test_the_project_imports_without_cma_and_ray(tmp_path: Path) -> None:
+    """The optional extras are optional: with cma and ray hidden, agent.optimise and the CLI import,
+    and a run says what to install."""
+    params = tmp_path / "p.toml"
+    params.write_text("[omni]\nstep_duration = [0.16, 0.26]\n")
+    code = ("import sys; sys.modules['cma'] = None; sys.modules['ray'] = None\n"
+            "import agent.optimise, agent.cli\n"
+            f"sys.exit(agent.cli.main(['optimize', 'analytic', '--params', {str(params)!r}, '--out', "
+            f"{str(tmp_path / 'o')!r}]))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 1, r.stderr
+    assert "nao3d optimize needs cma: pip install -e '.[optimize]'" in r.stderr
+
+
 def analytic_cost_at_start(space: ParamSpace) -> float:
     """The bowl at the start point, computed here from its definition (minimum at 30 % of each range)."""
     return sum((u - 0.3) ** 2 for u in space.start_unit())
 
 
+@needs_cma
 def test_crashing_and_hanging_jobs_are_penalised_and_the_run_goes_on(tmp_path: Path) -> None:
     space = _space()
     task = analytic(space, crash_above=0.6)
@@ -117,6 +171,7 @@ def test_crashing_and_hanging_jobs_are_penalised_and_the_run_goes_on(tmp_path: P
     assert not hung.ok and "timed out after 2 s" in (hung.error or "")
 
 
+@needs_cma
 def test_cli_run_and_bad_input(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     params = tmp_path / "p.toml"
     params.write_text("[omni]\nstep_duration = [0.16, 0.26]\ntrunk_pitch = [4.0, 16.0]\n")
@@ -135,6 +190,7 @@ def test_cli_run_and_bad_input(tmp_path: Path, capsys: pytest.CaptureFixture[str
     assert "give --workers 1" in capsys.readouterr().err
 
 
+@needs_cma
 def test_tiny_run_on_ray_local_matches_the_local_pool(tmp_path: Path) -> None:
     ray = pytest.importorskip("ray", reason="ray is an optional extra: pip install -e '.[optimize]'")
     space = _space()

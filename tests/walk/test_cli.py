@@ -10,6 +10,8 @@ from pathlib import Path
 import pytest
 
 from agent.cli import main
+from agent.scenarios.walk import WalkSpec, start_position
+from agent.settings import load_settings
 
 
 def test_embedded_walk_json_last_line(tmp_path: Path) -> None:
@@ -21,7 +23,8 @@ def test_embedded_walk_json_last_line(tmp_path: Path) -> None:
     )
     assert out.returncode == 0, out.stderr
     doc = json.loads(out.stdout.strip().splitlines()[-1])
-    assert set(doc) == {"planned", "measured", "fell", "seconds", "server"}
+    assert set(doc) == {"planned", "measured", "fell", "seconds", "walk_seconds", "server"}
+    assert 0 < doc["walk_seconds"] < doc["seconds"]
     assert doc["server"] == "embedded" and doc["fell"] is False
     assert doc["planned"]["dy"] == pytest.approx(0.1, abs=1e-3)
     assert abs(doc["measured"]["dy"] - doc["planned"]["dy"]) < 0.02
@@ -77,3 +80,14 @@ def test_unreachable_server_is_a_clean_error(capsys: pytest.CaptureFixture[str])
     assert main(["walk", "forward", "--server", f"127.0.0.1:{port}", "--monitor-port", str(port)]) != 0
     err = capsys.readouterr().err.strip()
     assert err.startswith("nao3d: error:") and len(err.splitlines()) == 1
+
+
+def test_start_flag_is_the_beam_pose(capsys: pytest.CaptureFixture[str]) -> None:
+    """--start X,Y,YAW beams there; PlayOn only when the walk could reach the centre line's margin."""
+    robot = load_settings(0).section("robot")
+    assert start_position(WalkSpec(vx=0.5, seconds=4.0, start=(-13.0, 4.0, 0.5)), robot) == (-13.0, 4.0, 0.5, False)
+    assert start_position(WalkSpec(vx=0.5, seconds=30.0, start=(-13.0, 4.0, 0.0)), robot)[3] is True
+    for bad in ("--start=1,2", "--start=-20,0,0", "--start=a,b,c"):
+        with pytest.raises(SystemExit):
+            main(["walk", "--vx", "0.2", bad])
+        assert "--start" in capsys.readouterr().err
