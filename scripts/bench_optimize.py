@@ -19,6 +19,7 @@ import json
 import os
 import sys
 import time
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
@@ -80,15 +81,18 @@ def main() -> int:
     ap.add_argument("--workers", default=f"1,2,{max(4, cpus)}", help="worker counts (N: more than the cores)")
     ap.add_argument("--ray", action="store_true", help="also through a local Ray")
     ap.add_argument("--no-rcss", action="store_true", help="skip rcssserver3d")
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="rounds through the worker counts (alternating, so load hits all alike); best kept")
     ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     a = ap.parse_args()
     counts = sorted({int(w) for w in a.workers.split(",")})
-    rows: dict[str, dict[int, tuple[float, int]]] = {}
-    rows["embedded"] = {w: rate_local(_jobs(ServerSpec(), a.seconds, a.jobs), w) for w in counts}
+    measure: dict[str, Callable[[int], tuple[float, int]]] = {
+        "embedded": lambda w: rate_local(_jobs(ServerSpec(), a.seconds, a.jobs), w)}
     if a.ray:
         with contextlib.suppress(ImportError):
-            rows["embedded, Ray local"] = {w: rate_local(_jobs(ServerSpec(), a.seconds, a.jobs), w, True)
-                                           for w in counts}
+            import ray  # noqa: F401
+
+            measure["embedded, Ray local"] = lambda w: rate_local(_jobs(ServerSpec(), a.seconds, a.jobs), w, True)
     skipped = ""
     if not a.no_rcss:
         from bench_sim import rcss_starter
@@ -96,9 +100,16 @@ def main() -> int:
         try:
             starter, how = rcss_starter()
             starter(sync=True)  # finds the binary or raises
-            rows[f"rcssserver3d ({how})"] = {w: rate_rcss(starter, a.seconds, a.jobs, w) for w in counts}
+            measure[f"rcssserver3d ({how})"] = lambda w: rate_rcss(starter, a.seconds, a.jobs, w)
         except (FileNotFoundError, RuntimeError) as e:
             skipped = f"rcssserver3d: not measured ({e})"
+    rows: dict[str, dict[int, tuple[float, int]]] = {name: {} for name in measure}
+    for _ in range(a.rounds):
+        for name, fn in measure.items():
+            for w in counts:
+                r, f = fn(w)
+                old = rows[name].get(w)
+                rows[name][w] = (max(r, old[0]), f + old[1]) if old else (r, f)
     print(machine())
     print(f"evaluations per minute: {a.jobs} walk-speed jobs of {a.seconds:g} s walking each "
           f"(+ settle, stop; own simulator process per job); scaling against 1 worker in the same run")
