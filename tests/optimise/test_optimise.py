@@ -226,3 +226,26 @@ def test_failed_jobs_cost_the_tasks_penalty() -> None:
         n = len(t.jobs(space.values(space.start_unit()), 0))
         assert t.score([failed] * n) == t.penalty, name
     assert not run_job(Job(("no-such-program-nao3d",)), "").ok
+
+
+def test_getup_task_runs_a_real_trial_on_the_embedded_simulator() -> None:
+    """One get-up job end to end: tipped over onto its front, it stands again within the limit."""
+    space = parse_params({"control": {"p_gain": [5.0, 10.0]}}, "test.toml")
+    task = make_task("getup", space, ServerSpec())
+    jobs = task.jobs(space.values(space.start_unit()), 0)
+    assert [j.label for j in jobs] == ["get up from the front", "get up from the back"]
+    r = run_job(jobs[0], space.toml(space.start_unit()))
+    assert r.ok, r.error
+    assert r.data is not None and r.data["ok"] is True and r.data["side"] == "front"
+    assert 0.5 < r.data["seconds"] < 40.0
+    assert task.score([r, r]) == pytest.approx(r.data["seconds"] / 40.0)
+
+
+def test_paper_walks_cost_is_the_end_pose_error() -> None:
+    task = make_task("paper-walks", _space(), ServerSpec())
+    walked = JobResult(True, {"planned": {"dx": 0.1, "dy": 0.0, "dyaw": 0.0}, "fell": False,
+                              "measured": {"dx": 0.097, "dy": 0.004, "dyaw": -359.0}}, None, 1.0)
+    fell = JobResult(True, {"planned": {"dx": 0.1, "dy": 0.0, "dyaw": 0.0}, "fell": True, "measured": None}, None, 1.0)
+    # 0.5 cm off (3-4-5) and 1 degree (−359° is +1°): 1.5; a fall counts 50
+    assert task.score([walked] * 6) == pytest.approx(1.5)
+    assert task.score([walked] * 5 + [fell]) == pytest.approx((5 * 1.5 + 50.0) / 6)
