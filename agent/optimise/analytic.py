@@ -1,4 +1,4 @@
-"""``python -m agent.optimise.analytic FILE.toml BOWL``: the analytic smoke-test task's evaluation.
+"""``python agent/optimise/analytic.py FILE.toml BOWL``: the analytic smoke-test task's evaluation (stdlib only).
 
 Reads the candidate's settings file like a trial would and prints ``{"value": f}`` where f is a
 quadratic bowl ``Σ ((v − centre) / width)²`` over ``BOWL`` = ``sec.key=centre:width;...``.

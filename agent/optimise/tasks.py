@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from agent.optimise.evaluate import CONFIG_ARG, Job, JobResult
 from agent.optimise.params import ParamSpace, current_value
@@ -174,6 +175,9 @@ def getup(space: ParamSpace, server: ServerSpec, trials: int = 1, timeout: float
     return Task("getup", jobs, score, GETUP_FAILED, "mean get-up time / 40 s, 2 for a failure")
 
 
+ANALYTIC = Path(__file__).with_name("analytic.py")
+
+
 def analytic(space: ParamSpace, crash_above: float | None = None, hang_above: float | None = None,
              timeout: float = 30.0) -> Task:
     """A smoke test of the machinery: a quadratic bowl (minimum 0 at 30 % of every range) computed
@@ -187,7 +191,9 @@ def analytic(space: ParamSpace, crash_above: float | None = None, hang_above: fl
             extra += [flag, f"{first.name}={first.lo + u * (first.hi - first.lo)!r}"]
 
     def jobs(values: Mapping[str, float], seed: int) -> list[Job]:
-        return [Job(("{python}", "-m", "agent.optimise.analytic", CONFIG_ARG, bowl, *extra), timeout, "bowl")]
+        # run as a file, not with -m: it needs only the standard library, and skipping the package's
+        # imports makes a job ~0.1 s instead of ~0.8 s (the tests run dozens)
+        return [Job(("{python}", str(ANALYTIC), CONFIG_ARG, bowl, *extra), timeout, "bowl")]
 
     def score(results: Sequence[JobResult]) -> float:
         r = results[0]
