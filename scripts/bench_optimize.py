@@ -5,8 +5,9 @@ own simulator), the unit an optimisation run spends its budget on. The same ``--
 (the start point's values, different seeds) run through the optimiser's local pool with each
 worker count; the reference is 1 worker in the same run (scaling = rate / rate at 1 worker).
 Servers: the embedded simulator (each job starts its own mjsim) and, when rcssserver3d is
-installed, a fresh local rcssserver3d per job (started by this script, as an rcssserver3d
-evaluator will; the job joins it with ``--server``). ``--ray`` adds rows through a local Ray.
+installed, ``--server rcssserver3d`` (each job a fresh local rcssserver3d, through
+``agent.optimise.with_server``; its starter is the project's if installed, else bench_sim's).
+``--ray`` adds rows through a local Ray.
 
     python scripts/bench_optimize.py [--seconds 4] [--jobs 4] [--workers 1,2,4] [--ray] [--no-rcss]
 """
@@ -20,16 +21,15 @@ import os
 import sys
 import time
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
-from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from benchutil import machine  # noqa: E402
 
-from agent.optimise import LocalPool, RayPool, ServerSpec, parse_params, run_job  # noqa: E402
-from agent.optimise.evaluate import Job, JobResult  # noqa: E402
+from agent.optimise import LocalPool, RayPool, ServerSpec, parse_params  # noqa: E402
+from agent.optimise.evaluate import Job  # noqa: E402
 from agent.optimise.tasks import walk_speed  # noqa: E402
+from agent.optimise.with_server import STARTER, STARTER_ENV, rcss_available  # noqa: E402
 
 PARAMS = {"omni": {"step_duration": [0.16, 0.26], "trunk_pitch": [4.0, 16.0]}}
 
@@ -55,22 +55,17 @@ def rate_local(jobs: list[tuple[Job, str]], workers: int, ray: bool = False) -> 
     return 60.0 * len(jobs) / (time.perf_counter() - t0), sum(not r.ok for r in results)
 
 
-def rate_rcss(starter: Any, seconds: float, n: int, workers: int) -> tuple[float, int]:
-    """As :func:`rate_local`, each job with a fresh local rcssserver3d (start-up included)."""
+def rcss_spec() -> tuple[ServerSpec, str]:
+    """``--server rcssserver3d`` as the optimiser runs it: the project's local-server starter if
+    installed, else this directory's (bench_sim's), named in ``NAO3D_RCSS_STARTER`` for the jobs."""
+    if not rcss_available():
+        here = str(Path(__file__).resolve().parent)
+        os.environ[STARTER_ENV] = "bench_sim:_MiniRcss"
+        os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (here, os.environ.get("PYTHONPATH")) if p)
+    from bench_sim import _MiniRcss
 
-    def one(i: int) -> JobResult:
-        srv = starter(sync=True).start()
-        try:
-            spec = ServerSpec("external", srv.host, srv.agent_port, srv.monitor_port)
-            job, text = _jobs(spec, seconds, n)[i]
-            return run_job(job, text)
-        finally:
-            srv.stop()
-
-    t0 = time.perf_counter()
-    with ThreadPoolExecutor(workers) as ex:
-        results = list(ex.map(one, range(n)))
-    return 60.0 * n / (time.perf_counter() - t0), sum(not r.ok for r in results)
+    _MiniRcss(sync=True)  # finds the binary or raises FileNotFoundError
+    return ServerSpec("rcssserver3d"), os.environ.get(STARTER_ENV, STARTER)
 
 
 def main() -> int:
@@ -95,13 +90,11 @@ def main() -> int:
             measure["embedded, Ray local"] = lambda w: rate_local(_jobs(ServerSpec(), a.seconds, a.jobs), w, True)
     skipped = ""
     if not a.no_rcss:
-        from bench_sim import rcss_starter
-
         try:
-            starter, how = rcss_starter()
-            starter(sync=True)  # finds the binary or raises
-            measure[f"rcssserver3d ({how})"] = lambda w: rate_rcss(starter, a.seconds, a.jobs, w)
-        except (FileNotFoundError, RuntimeError) as e:
+            spec, how = rcss_spec()
+            measure[f"rcssserver3d ({how.partition(':')[0]})"] = lambda w: rate_local(
+                _jobs(spec, a.seconds, a.jobs), w)
+        except FileNotFoundError as e:
             skipped = f"rcssserver3d: not measured ({e})"
     rows: dict[str, dict[int, tuple[float, int]]] = {name: {} for name in measure}
     for _ in range(a.rounds):

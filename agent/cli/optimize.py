@@ -39,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
     if args.seconds is not None and not (math.isfinite(args.seconds) and 0 < args.seconds <= 600):
         raise ValueError(f"--seconds must be in (0, 600], got {args.seconds}")
     server = ServerSpec.parse(args.server)
-    server.walk_args()  # an unsupported server fails here, before any run starts
+    server.check()  # a server this installation cannot provide fails here, before any run starts
     if server.shared and args.workers != 1:
         raise ValueError(f"--server {args.server} is one server: evaluations take turns, give --workers 1")
     space = load_params(args.params, args.type)

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from agent.optimise.evaluate import CONFIG_ARG, Job, JobResult
 from agent.optimise.params import ParamSpace, current_value
+from agent.optimise.with_server import STARTER, STARTER_ENV, rcss_available
 from agent.scenarios.getup import GETUP_MAX_SECONDS
 
 
@@ -43,18 +44,26 @@ class ServerSpec:
         return ServerSpec("external", host, int(port))
 
     def walk_args(self) -> list[str]:
-        """Arguments of ``nao3d walk`` (and the get-up trial) that pick this server.
-
-        Hook for rcssserver3d: a job needs its own local server (``agent.rcss_local.LocalRcssServer``
-        on another branch); until the walk command can start one, give ``HOST:PORT`` of a running
-        rcssserver3d instead."""
-        if self.kind == "embedded":
-            return []
+        """Arguments of ``nao3d walk`` (and the get-up trial) that pick this server (none for
+        rcssserver3d: :meth:`wrap` appends them once its server is up)."""
         if self.kind == "external":
             mon = [] if self.monitor_port is None else ["--monitor-port", str(self.monitor_port)]
             return ["--server", f"{self.host}:{self.port}", *mon]
-        raise ServerSpecError("--server rcssserver3d needs a local rcssserver3d per evaluation, which this "
-                              "tree cannot start yet (agent.rcss_local); run one and give --server HOST:PORT")
+        return []
+
+    def check(self) -> None:
+        """Refuse a server this installation cannot provide, before any run starts."""
+        if self.kind == "rcssserver3d" and not rcss_available():
+            raise ServerSpecError(
+                f"--server rcssserver3d starts a local rcssserver3d per evaluation with {STARTER} (or "
+                f"{STARTER_ENV}=module:Class), which is not installed; run a server and give --server HOST:PORT")
+
+    def wrap(self, argv: tuple[str, ...]) -> tuple[str, ...]:
+        """A job's command line for this server: rcssserver3d jobs run under
+        :mod:`agent.optimise.with_server`, which starts their own server first."""
+        if self.kind == "rcssserver3d":
+            return ("{python}", "-m", "agent.optimise.with_server", "--", *argv)
+        return argv
 
     @property
     def shared(self) -> bool:
@@ -75,8 +84,8 @@ class Task:
 
 
 def _walk_argv(server: ServerSpec, robot_type: int, *args: str) -> tuple[str, ...]:
-    return ("{python}", "-m", "agent.cli", "walk", *args, "--type", str(robot_type),
-            "--config", CONFIG_ARG, "--json", *server.walk_args())
+    return server.wrap(("{python}", "-m", "agent.cli", "walk", *args, "--type", str(robot_type),
+                        "--config", CONFIG_ARG, "--json", *server.walk_args()))
 
 
 #: walk-speed starts: deep in the own half, on both sides of the ball's line (x, y m; heading deg)
@@ -157,8 +166,9 @@ def getup(space: ParamSpace, server: ServerSpec, trials: int = 1, timeout: float
     per trial = time / GETUP_MAX_SECONDS if standing again, 2 if not, 3 if the run failed."""
 
     def jobs(values: Mapping[str, float], seed: int) -> list[Job]:
-        return [Job(("{python}", "-m", "agent.optimise.getup_trial", side, "--type", str(space.robot_type),
-                     "--config", CONFIG_ARG, "--seed", str(seed + 2 * k + j), *server.walk_args()),
+        return [Job(server.wrap(("{python}", "-m", "agent.optimise.getup_trial", side, "--type",
+                                 str(space.robot_type), "--config", CONFIG_ARG, "--seed", str(seed + 2 * k + j),
+                                 *server.walk_args())),
                     timeout, f"get up from the {side}")
                 for k in range(trials) for j, side in enumerate(("front", "back"))]
 

@@ -249,3 +249,23 @@ def test_paper_walks_cost_is_the_end_pose_error() -> None:
     # 0.5 cm off (3-4-5) and 1 degree (−359° is +1°): 1.5; a fall counts 50
     assert task.score([walked] * 6) == pytest.approx(1.5)
     assert task.score([walked] * 5 + [fell]) == pytest.approx((5 * 1.5 + 50.0) / 6)
+
+
+def test_rcssserver3d_jobs_get_their_own_server(monkeypatch: pytest.MonkeyPatch) -> None:
+    """--server rcssserver3d: refused without a starter; with one, each job runs under
+    agent.optimise.with_server, which starts a server and points the walk at it."""
+    space = _space()
+    monkeypatch.setenv("NAO3D_RCSS_STARTER", "no_such_module_nao3d:Starter")
+    with pytest.raises(ValueError, match="--server rcssserver3d starts a local rcssserver3d"):
+        ServerSpec.parse("rcssserver3d").check()
+    root = Path(__file__).resolve().parents[2]
+    monkeypatch.setenv("NAO3D_RCSS_STARTER", "tests.optimise.fake_rcss:Starter")
+    monkeypatch.setenv("PYTHONPATH", str(root))
+    server = ServerSpec.parse("rcssserver3d")
+    server.check()
+    job = walk_speed(space, server, seconds=1.0, runs=1, vx=0.3).jobs(space.values(space.start_unit()), 3)[0]
+    assert job.argv[:4] == ("{python}", "-m", "agent.optimise.with_server", "--")
+    r = run_job(job, space.toml(space.start_unit()))
+    assert r.ok, r.error
+    assert r.data is not None and r.data["server"].startswith("127.0.0.1:")  # walked on the started server
+    assert r.data["fell"] is False and r.data["measured"]["dx"] > 0.05
