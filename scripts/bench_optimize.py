@@ -29,7 +29,7 @@ from benchutil import machine  # noqa: E402
 from agent.optimise import LocalPool, RayPool, ServerSpec, parse_params  # noqa: E402
 from agent.optimise.evaluate import Job  # noqa: E402
 from agent.optimise.tasks import walk_speed  # noqa: E402
-from agent.optimise.with_server import STARTER, STARTER_ENV, rcss_available  # noqa: E402
+from agent.optimise.with_server import STARTER_ENV, rcss_available  # noqa: E402
 
 PARAMS = {"omni": {"step_duration": [0.16, 0.26], "trunk_pitch": [4.0, 16.0]}}
 
@@ -65,7 +65,7 @@ def rcss_spec() -> tuple[ServerSpec, str]:
     from bench_sim import _MiniRcss
 
     _MiniRcss(sync=True)  # finds the binary or raises FileNotFoundError
-    return ServerSpec("rcssserver3d"), os.environ.get(STARTER_ENV, STARTER)
+    return ServerSpec("rcssserver3d"), os.environ.get(STARTER_ENV) or "the project's starter"
 
 
 def main() -> int:

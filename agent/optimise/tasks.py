@@ -16,7 +16,7 @@ from pathlib import Path
 
 from agent.optimise.evaluate import CONFIG_ARG, Job, JobResult
 from agent.optimise.params import ParamSpace, current_value
-from agent.optimise.with_server import STARTER, STARTER_ENV, rcss_available
+from agent.optimise.with_server import STARTER_ENV, STARTERS, rcss_available
 from agent.scenarios.getup import GETUP_MAX_SECONDS
 
 
@@ -55,7 +55,7 @@ class ServerSpec:
         """Refuse a server this installation cannot provide, before any run starts."""
         if self.kind == "rcssserver3d" and not rcss_available():
             raise ServerSpecError(
-                f"--server rcssserver3d starts a local rcssserver3d per evaluation with {STARTER} (or "
+                f"--server rcssserver3d starts a local rcssserver3d per evaluation with {' or '.join(STARTERS)} (or "
                 f"{STARTER_ENV}=module:Class), which is not installed; run a server and give --server HOST:PORT")
 
     def wrap(self, argv: tuple[str, ...]) -> tuple[str, ...]:

@@ -1,6 +1,7 @@
 """``python -m agent.optimise.with_server -- CMD...``: run a trial against a fresh local rcssserver3d.
 
-Starts ``agent.rcss_local.LocalRcssServer`` (sync mode, free ports), runs ``CMD`` with
+Starts the project's ``LocalRcssServer`` (``agent.comm.rcss_local`` or ``agent.rcss_local``; sync
+mode, free ports), runs ``CMD`` with
 ``--server HOST:PORT --monitor-port M`` appended, passes its output and exit status through and
 stops the server, so that every evaluation of ``nao3d optimize --server rcssserver3d`` has its
 own server, as each embedded evaluation has its own mjsim. The starter is looked up at run time
@@ -18,21 +19,30 @@ import subprocess
 import sys
 from typing import Any
 
-STARTER = "agent.rcss_local:LocalRcssServer"
+#: where the project's starter may live (the branch adding it decides), first found is used
+STARTERS = ("agent.comm.rcss_local:LocalRcssServer", "agent.rcss_local:LocalRcssServer")
+STARTER = STARTERS[0]
 STARTER_ENV = "NAO3D_RCSS_STARTER"
 
 
+def _found(module: str) -> bool:
+    try:
+        return importlib.util.find_spec(module) is not None
+    except (ModuleNotFoundError, ValueError):
+        return False
+
+
 def _starter_name() -> tuple[str, str]:
-    module, _, attr = os.environ.get(STARTER_ENV, STARTER).partition(":")
+    """(module, class) of the starter: ``NAO3D_RCSS_STARTER``, else the first of :data:`STARTERS` found."""
+    given = os.environ.get(STARTER_ENV)
+    name = given or next((s for s in STARTERS if _found(s.partition(":")[0])), STARTERS[0])
+    module, _, attr = name.partition(":")
     return module, attr or "LocalRcssServer"
 
 
 def rcss_available() -> bool:
     """Whether the local rcssserver3d starter can be found."""
-    try:
-        return importlib.util.find_spec(_starter_name()[0]) is not None
-    except (ModuleNotFoundError, ValueError):
-        return False
+    return _found(_starter_name()[0])
 
 
 def rcss_starter() -> Any:
