@@ -10,6 +10,7 @@ from agent.cli.plot import plot_walk
 from agent.comm.embedded import EmbeddedServer
 from agent.scenarios.walk import WalkReport, WalkSpec, run_walk, trunk_pitch
 from agent.settings import load_settings
+from agent.world.field import field
 
 EXIT_FELL = 3
 
@@ -30,13 +31,27 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--vy", type=float, default=0.0, help="omnidirectional: leftward speed, m/s")
     p.add_argument("--omega", type=float, default=0.0, help="omnidirectional: turn rate, deg/s")
     p.add_argument("--seconds", type=float, default=5.0, help="omnidirectional: walking time, s")
-    p.add_argument("--start", metavar="X,Y,DEG", help="beam pose before the walk (m, m, deg heading; write "
-                   "--start=-13,2,0 for a negative X; "
-                   "default: the configured beam pose, long walks deep in the own half)")
     p.add_argument("--config", metavar="FILE.toml", help="settings overriding config/*.toml")
     p.add_argument("--plot", metavar="FILE.png", help="write CoM/ZMP/feet/θ1/φ^R over time")
     p.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     p.add_argument("--seed", type=int, default=0, help="embedded simulator seed")
+    p.add_argument("--start", metavar="X,Y,YAW", type=_start,
+                   help="beam pose: x, y in m, heading in deg, e.g. --start=-13,-4,0 (default: [robot] beam "
+                        "pose, or deep in the own half for long walks)")
+
+
+def _start(text: str) -> tuple[float, float, float]:
+    """``X,Y,YAW`` (m, m, deg) → beam pose (m, m, rad) inside the field."""
+    parts = text.split(",")
+    try:
+        x, y, yaw = (float(v) for v in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--start must be X,Y,YAW (m, m, deg), got {text!r}") from None
+    f = field()
+    if not all(math.isfinite(v) for v in (x, y, yaw)) or abs(x) > f.half_length or abs(y) > f.half_width:
+        raise argparse.ArgumentTypeError(f"--start {text!r}: x must be in ±{f.half_length:g}, "
+                                         f"y in ±{f.half_width:g} m, finite")
+    return x, y, math.radians(yaw)
 
 
 def _server(text: str) -> tuple[str, int]:
@@ -44,17 +59,6 @@ def _server(text: str) -> tuple[str, int]:
     if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
         raise ValueError(f"--server must be HOST:PORT, got {text!r}")
     return host, int(port)
-
-
-def _start(text: str) -> tuple[float, float, float]:
-    parts = text.split(",")
-    try:
-        x, y, deg = (float(v) for v in parts)
-    except ValueError:
-        raise ValueError(f"--start must be X,Y,DEG (three numbers), got {text!r}") from None
-    if not all(math.isfinite(v) for v in (x, y, deg)):
-        raise ValueError(f"--start must be finite, got {text!r}")
-    return x, y, math.radians(deg)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -69,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     settings = load_settings(args.type, args.config)
     spec = WalkSpec(None if omni else args.walk, args.vx, args.vy, math.radians(args.omega),
                     args.seconds, None if args.pitch is None else math.radians(args.pitch), args.mode,
-                    _start(args.start) if args.start else None)
+                    args.start)
     quiet = args.json
     say = (lambda m: print(m, file=sys.stderr)) if quiet else print
     what = args.walk or f"omnidirectional vx {args.vx} m/s vy {args.vy} m/s omega {args.omega} deg/s"

@@ -70,7 +70,8 @@ class WalkReport:
             return {"dx": round(v[0], 5), "dy": round(v[1], 5), "dyaw": round(math.degrees(v[2]), 3)}
 
         return {"planned": d(self.planned), "measured": d(self.measured), "fell": self.fell,
-                "seconds": round(self.seconds, 2), "server": self.server}
+                "seconds": round(self.seconds, 2), "walk_seconds": round(self.walk_seconds, 2),
+                "server": self.server}
 
     def json_line(self) -> str:
         return json.dumps(self.as_json())

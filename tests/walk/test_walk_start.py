@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import math
 
 import pytest
@@ -32,5 +33,5 @@ def test_bad_start_is_a_typed_error(bad: tuple[float, float, float]) -> None:
 def test_cli_start_parses_degrees_and_rejects_junk() -> None:
     assert _start("-13,2.5,90") == pytest.approx((-13.0, 2.5, math.pi / 2))
     for junk in ("1,2", "a,b,c", "1,2,inf"):
-        with pytest.raises(ValueError):
+        with pytest.raises(argparse.ArgumentTypeError):
             _start(junk)
