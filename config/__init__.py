@@ -31,3 +31,10 @@ def field() -> dict[str, Any]:
     """The soccer field (``field.toml``: field, goal, ball, kick-off), parsed once."""
     with path("field.toml").open("rb") as f:
         return tomllib.load(f)
+
+
+@cache
+def soccer() -> dict[str, Any]:
+    """The soccer behaviour's settings (``soccer.toml``: formation, go-to, ball, keeper), parsed once."""
+    with path("soccer.toml").open("rb") as f:
+        return tomllib.load(f)

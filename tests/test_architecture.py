@@ -15,7 +15,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("naohip", "gait", "agent", "mjsim", "config")
 #: agent's layers, lowest first: a module may import its own layer and the ones before it
-AGENT_LAYERS = ("errors", "model", "settings", "comm", "world", "skills", "runtime", "scenarios", "cli")
+AGENT_LAYERS = ("errors", "model", "settings", "comm", "world", "skills", "runtime", "scenarios", "soccer",
+               "cli")
 
 
 def _modules() -> dict[str, Path]:
