@@ -6,7 +6,7 @@ import argparse
 import sys
 from collections.abc import Callable, Sequence
 
-from agent.cli import ping, walk
+from agent.cli import match, ping, team, walk
 from agent.errors import AgentError
 
 #: name → (configure parser, run); ``run(args)`` returns the exit status.
@@ -14,6 +14,8 @@ COMMANDS: dict[str, tuple[Callable[[argparse.ArgumentParser], None],
                           Callable[[argparse.Namespace], int]]] = {
     "ping": (ping.configure, ping.run),
     "walk": (walk.configure, walk.run),
+    "team": (team.configure, team.run),
+    "match": (match.configure, match.run),
 }
 
 
