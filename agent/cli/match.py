@@ -28,7 +28,7 @@ def configure(p: argparse.ArgumentParser) -> None:
 def print_report(r: MatchReport) -> None:
     """Score, ball and one line per agent."""
     print(f"score {r.score[0]}:{r.score[1]} after {r.seconds:.1f} s on {r.server}; ball moved "
-          f"{r.ball_moved:.2f} m {r.ball_start} -> {r.ball_end}")
+          f"{r.ball_moved:.2f} m {r.ball_start} -> {r.ball_end} (at most {r.ball_travel:.2f} m from its start)")
     for a in r.agents:
         mb = a["min_ball_distance"]
         print(f"  {a['team']} #{a['unum']} ({a['side']}): {a['cycles']} cycles, {a['lost']} lost, "

@@ -17,10 +17,12 @@ from typing import Any
 
 from agent.comm.embedded import EmbeddedServer
 from agent.comm.trainer import MonitorState, Trainer
-from agent.errors import AgentError, CycleTimeout
+from agent.errors import AgentError, CycleTimeout, ProtocolError
 from agent.runtime.team import BehaviourFactory, PlayerSummary, Team
 
 TOUCH_RADIUS = 0.25  # m, torso centre to ball centre, horizontal
+STRIDE = 0.1  # m: walked distance is counted in steps of at least this
+JUMP = 1.0  # m between two samples: moved by the server, not walked
 PREPARE_CYCLES = 100  # cycles for the players to beam and land before the kick-off
 TEAM_NAMES = ("nao3dA", "nao3dB")
 
@@ -34,11 +36,19 @@ class AgentTrack:
     min_ball: float = math.inf
     touches: int = 0
     _near: bool = False
+    _anchor: tuple[float, float] | None = None
 
     def add(self, x: float, y: float, ball: tuple[float, float, float] | None) -> None:
-        if self.path:
-            px, py = self.path[-1]
-            self.distance += math.hypot(x - px, y - py)
+        """One ground-truth sample; distance walked counts steps of :data:`STRIDE` (the torso's
+        sway would add up otherwise) and skips jumps (a beam, the referee moving the robot)."""
+        if self._anchor is None:
+            self._anchor = (x, y)
+        d = math.hypot(x - self._anchor[0], y - self._anchor[1])
+        if d > JUMP:
+            self._anchor = (x, y)
+        elif d >= STRIDE:
+            self.distance += d
+            self._anchor = (x, y)
         self.path.append((x, y))
         if ball is not None:
             d = math.hypot(ball[0] - x, ball[1] - y)
@@ -63,6 +73,14 @@ class MatchReport:
     tracks: dict[str, tuple[tuple[float, float], ...]] = field(default_factory=dict)
 
     @property
+    def ball_travel(self) -> float:
+        """Farthest the ball got from its start (m, horizontal)."""
+        if self.ball_start is None or not self.ball_path:
+            return 0.0
+        x0, y0 = self.ball_start[0], self.ball_start[1]
+        return max(math.hypot(x - x0, y - y0) for x, y in self.ball_path)
+
+    @property
     def ball_moved(self) -> float:
         """Horizontal distance between the ball's start and end (m)."""
         if self.ball_start is None or self.ball_end is None:
@@ -74,7 +92,8 @@ class MatchReport:
             return None if v is None else [round(x, 4) for x in v]
 
         return {"score": list(self.score), "ball_start": r(self.ball_start), "ball_end": r(self.ball_end),
-                "ball_moved": round(self.ball_moved, 4), "seconds": round(self.seconds, 2),
+                "ball_moved": round(self.ball_moved, 4),
+                "ball_travel": round(self.ball_travel, 4), "seconds": round(self.seconds, 2),
                 "server": self.server, "agents": list(self.agents)}
 
     def json_line(self) -> str:
@@ -111,6 +130,7 @@ def run_match(players: int, seconds: float, behaviour: BehaviourFactory, host: s
         for name in TEAM_NAMES:
             teams.append(Team(name, players, behaviour, host, port, robot_type).start())
             say(f"{name}: {players} player(s) joined")
+        trainer.request_full_state()
         tracks: dict[tuple[str, int], AgentTrack] = {}
         ball_path: list[tuple[float, float]] = []
 
@@ -119,10 +139,13 @@ def run_match(players: int, seconds: float, behaviour: BehaviourFactory, host: s
                 for m in t.members:
                     if m.error is not None:
                         raise AgentError(f"{m.team} #{m.unum} failed: {m.error}")
-            try:
-                return trainer.receive(timeout=30.0)
-            except CycleTimeout:
-                raise AgentError("the match stalled: no monitor message for 30 s") from None
+            while True:
+                try:
+                    return trainer.receive(timeout=30.0)
+                except CycleTimeout:
+                    raise AgentError("the match stalled: no monitor message for 30 s") from None
+                except ProtocolError:  # the scene changed (robots joined): start from a full state
+                    trainer.request_full_state()
 
         st = next_state()
         # the game clock stands still before kick-off: count the players' cycles instead
