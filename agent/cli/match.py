@@ -4,7 +4,12 @@ from __future__ import annotations
 
 import argparse
 import math
+import signal
 import sys
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+from types import FrameType
 
 from agent.cli.walk import _server
 from agent.runtime.match import MatchReport, run_match
@@ -60,6 +65,25 @@ def plot_match(r: MatchReport, path: str) -> None:
     plt.close(fig)
 
 
+def _interrupt(signum: int, _frame: FrameType | None) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+@contextmanager
+def interruptible() -> Iterator[None]:
+    """SIGTERM and SIGINT (even where a shell ignores it) raise KeyboardInterrupt, so that the
+    match's cleanup stops the teams and the server it started."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = {s: signal.signal(s, _interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
 def run(args: argparse.Namespace) -> int:
     """Play a headless match between two teams of this agent; print the score and a per-agent summary."""
     if not (math.isfinite(args.seconds) and 0 < args.seconds <= 1200):
@@ -74,8 +98,9 @@ def run(args: argparse.Namespace) -> int:
     if args.monitor_port is not None:
         mport = args.monitor_port
     say = (lambda m: print(m, file=sys.stderr)) if args.json else print
-    report = run_match(args.players, args.seconds, lambda t, u: SoccerPlayer(t, u), host, port, mport,
-                       args.type, progress=say)
+    with interruptible():
+        report = run_match(args.players, args.seconds, lambda t, u: SoccerPlayer(t, u), host, port, mport,
+                           args.type, progress=say)
     if args.plot:
         plot_match(report, args.plot)
     if args.json:

@@ -6,6 +6,7 @@ import argparse
 import json
 import time
 
+from agent.cli.match import interruptible
 from agent.cli.walk import _server
 from agent.runtime.team import PlayerSummary, Team
 from agent.settings import load_settings
@@ -38,11 +39,14 @@ def run(args: argparse.Namespace) -> int:
     team = Team(args.name, args.players, lambda t, u: SoccerPlayer(t, u), host, port, args.type,
                 sync=bool(srv["sync"]))
     try:
-        team.start()
-        print(f"{args.name}: {args.players} player(s) on {host}:{port}; Ctrl-C stops")
-        t0 = time.monotonic()
-        while team.running and (args.seconds is None or time.monotonic() - t0 < args.seconds):
-            time.sleep(0.2)
+        with interruptible():
+            team.start()
+            print(f"{args.name}: {args.players} player(s) on {host}:{port}; Ctrl-C stops")
+            t0 = time.monotonic()
+            while team.running and (args.seconds is None or time.monotonic() - t0 < args.seconds):
+                time.sleep(0.2)
+    except KeyboardInterrupt:
+        print(f"{args.name}: interrupted")
     finally:
         team.stop()
     rows = team.summaries()
