@@ -168,7 +168,8 @@ def run_match(players: int, seconds: float, behaviour: BehaviourFactory, host: s
                 tracks.setdefault((a.side, a.unum), AgentTrack()).add(x, y, st.ball)
             if st.time is not None and st.time - last_say >= progress_every:
                 last_say = st.time
-                say(f"t = {st.time - t0:.0f} s, score {st.score_left or 0}:{st.score_right or 0}")
+                say(f"t = {st.time - t0:.0f} s, score {st.score_left or 0}:{st.score_right or 0}, "
+                    f"{st.play_mode_name}, ball at ({st.ball[0]:.2f}, {st.ball[1]:.2f})" if st.ball else "")
             if wall_timeout is not None and time.monotonic() - wall0 > wall_timeout:
                 raise AgentError(f"the match took longer than {wall_timeout:.0f} s of wall time")
         rows: list[dict[str, Any]] = []

@@ -39,6 +39,10 @@ SUPPORT_BEHIND = 2.0  # m: supporters stay this far behind the ball
 DRIBBLE_LOST_X = (0.02, 0.7)  # m: the ball in front of the robot within this range keeps a dribble
 DRIBBLE_LOST_Y = 0.25  # m
 LINEUP_REACHED = 0.15  # m
+#: rcssserver3d punishes a set piece's taker who touches the ball again before anyone else
+#: (SoccerRuleAspect::CheckFreeKickTakerFoul): after taking one, keep this far off the ball ...
+TAKER_OFF = 0.7  # m
+TAKER_WAIT = 8.0  # s ... for this long (nobody tells us when another robot touched it)
 
 
 class CommandSchedule:
@@ -76,6 +80,8 @@ class SoccerPlayer:
         self.session = self._new_session()
         self.getup: GetUp | None = None
         self.dribbling = False
+        self._taker_until = -1.0  # server time until which we keep off the ball (set piece taken)
+        self._own_set_piece = False
         self.falls = self.getups = self.beams = 0
         self.role = "keeper" if unum == 1 else "striker" if unum == 2 else "support"
 
@@ -164,13 +170,18 @@ class SoccerPlayer:
         cfg = self.session.gen.cfg
         loc = world.localisation
         pose = loc.pose
+        t = world.p.time or 0.0
+        own_piece = mode not in ("PlayOn", "GameOver", *BEAM_MODES) and not self._holding(mode, world.side)
+        if self._own_set_piece and mode == "PlayOn" and self.role == "striker":
+            self._taker_until = t + TAKER_WAIT  # we took it: no second touch for a while
+            self.dribbling = False
+        self._own_set_piece = own_piece
         if self._holding(mode, world.side):
             return (0.0, 0.0, 0.0)
         search = fit_limits(cfg, 0.0, 0.0, SEARCH_TURN * cfg.omega_max)
         if pose is None:
             return search
         s = self.soccer
-        t = world.p.time or 0.0
         seen = loc.ball.last_seen
         ball = loc.ball.position if seen is not None and t - seen <= s.lost_after else None
         half = world.field.half_length
@@ -184,6 +195,8 @@ class SoccerPlayer:
             x = max(-half + 1.0, ball[0] - SUPPORT_BEHIND)
             y = s.beam_pose(self.unum)[1]
             return goto_command(pose, Target(x, y, math.atan2(ball[1] - y, ball[0] - x)), s.speed, s, cfg)
+        if t < self._taker_until:
+            return goto_command(pose, lineup_target(ball, (half, 0.0), TAKER_OFF), s.speed, s, cfg)
         return self._striker(pose, ball, (half, 0.0))
 
     def _striker(self, pose: Pose2D, ball: tuple[float, float],
