@@ -6,7 +6,7 @@ import argparse
 import sys
 from collections.abc import Callable, Sequence
 
-from agent.cli import optimize, ping, walk
+from agent.cli import match, optimize, ping, team, walk
 from agent.errors import AgentError
 
 #: name → (configure parser, run); ``run(args)`` returns the exit status.
@@ -15,6 +15,8 @@ COMMANDS: dict[str, tuple[Callable[[argparse.ArgumentParser], None],
     "ping": (ping.configure, ping.run),
     "walk": (walk.configure, walk.run),
     "optimize": (optimize.configure, optimize.run),
+    "team": (team.configure, team.run),
+    "match": (match.configure, match.run),
 }
 
 
