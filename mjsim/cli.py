@@ -7,6 +7,7 @@ import logging
 import signal
 import sys
 
+from mjsim.physics import ENV, PhysicsError, load
 from mjsim.server import Server
 
 
@@ -31,6 +32,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write offscreen frames to DIR as PNG (needs GL, e.g. MUJOCO_GL=egl)")
     p.add_argument("--png-every", type=int, default=25, metavar="N",
                    help="render every N-th cycle (default 25 = 2 frames per simulated s)")
+    p.add_argument("--physics", metavar="NAME", default=None,
+                   help=f"physics profile of config/physics.toml (default: ${ENV} or 'default'; "
+                        "'calibrated' follows rcssserver3d)")
     p.add_argument("-v", "--verbose", action="store_true", help="log every connection")
     return p
 
@@ -45,10 +49,15 @@ def main(argv: list[str] | None = None) -> int:
             print(f"mjsim: port {port} out of range 0..65535", file=sys.stderr)
             return 2
     try:
+        physics = load(args.physics)
+    except PhysicsError as e:
+        print(f"mjsim: {e}", file=sys.stderr)
+        return 2
+    try:
         srv = Server(sync=args.sync, agent_port=args.agent_port, monitor_port=args.monitor_port,
                      realtime=args.realtime, seed=args.seed, sync_timeout=args.sync_timeout,
                      noise=not args.no_noise, render_dir=args.png,
-                     render_every=args.png_every)
+                     render_every=args.png_every, physics=physics)
     except OSError as e:
         print(f"mjsim: {e.strerror or e}", file=sys.stderr)
         return 1

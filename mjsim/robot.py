@@ -20,18 +20,13 @@ from functools import cache
 import numpy as np
 
 import config
+from mjsim.physics import DEFAULT, Physics
 
-#: Maximum motor torque of every hinge (N m), ``setMaxMotorForce 0 10``.
+#: Maximum motor torque of every hinge upstream (N m), ``setMaxMotorForce 0 10``.
 MAX_MOTOR_FORCE = 10.0
 #: Armature of the virtual motor joints: makes the target velocity immune to the reaction.
 VIRTUAL_ARMATURE = 1.0e6
-#: Motor constraint softness (MuJoCo solref/solimp of the tendon friction). 0.99 everywhere
-#: (0.999 made light arm links diverge). Legs at 0.997 also run stably and match the real
-#: server's legvel transcript better (0.35 deg instead of 1.0 deg after the landing) and the
-#: scripted walks end closer to plan, but the get-up motions of agent/ are tuned on 0.99.
-FRICTION_SOLREF = "0.01 1"
-FRICTION_SOLIMP = "0.99 0.99 0.001"
-FRICTION_SOLIMP_LEG = "0.99 0.99 0.001"
+#: Motor softness, force bound, friction etc. come from the physics profile (mjsim.physics).
 
 
 @dataclass(frozen=True)
@@ -153,8 +148,13 @@ def _v(vs: tuple[float, ...] | np.ndarray) -> str:
 ROBOT_FRICTION = "1.0 0.005 0.0001"
 
 
+def floats(vs: tuple[float, ...]) -> str:
+    """Numbers as an MJCF attribute value."""
+    return _v(vs)
+
+
 def mjcf_robot(
-    index: int, prefix: str, collision_bit: int, all_bits: int
+    index: int, prefix: str, collision_bit: int, all_bits: int, ph: Physics = DEFAULT
 ) -> tuple[str, str, str]:
     """MJCF ``(worldbody, tendon, actuator fragments)`` of one robot with names ``prefix+part``.
 
@@ -179,7 +179,7 @@ def mjcf_robot(
         if b.collider:
             col = (
                 f'contype="{contype}" conaffinity="{conaff}" condim="3" '
-                f'friction="{ROBOT_FRICTION}" rgba="0.85 0.85 0.9 1"'
+                f'friction="{ph.friction} {ROBOT_FRICTION.split(maxsplit=1)[1]}" rgba="0.85 0.85 0.9 1"'
             )
         else:
             col = 'contype="0" conaffinity="0" group="3"'
@@ -196,7 +196,8 @@ def mjcf_robot(
             jpos = np.asarray(j.anchor) - np.asarray(b.position)
             lines.append(
                 f'{ind}  <joint name="{prefix}{j.perceptor}" type="hinge" pos="{_v(jpos)}" '
-                f'axis="{_v(j.axis)}" range="{_f(j.low)} {_f(j.high)}" limited="true"/>'
+                f'axis="{_v(j.axis)}" range="{_f(j.low)} {_f(j.high)}" limited="true"'
+                f' damping="{_f(ph.joint_damping)}" armature="{_f(ph.armature)}"/>'
             )
         lines.append(f"{ind}  {geom(b)}")
         if b.name == "head":
@@ -224,9 +225,8 @@ def mjcf_robot(
             )
         virt.append("  </body>")
     tendons = [
-        f'  <fixed name="{prefix}m_{j.perceptor}" frictionloss="{_f(MAX_MOTOR_FORCE)}" '
-        f'solreffriction="{FRICTION_SOLREF}" '
-        f'solimpfriction="{FRICTION_SOLIMP_LEG if "lj" in j.perceptor else FRICTION_SOLIMP}">'
+        f'  <fixed name="{prefix}m_{j.perceptor}" frictionloss="{_f(ph.motor_force)}" '
+        f'solreffriction="{_v(ph.motor_solref)}" solimpfriction="{_v(ph.motor_solimp)}">'
         f'<joint joint="{prefix}{j.perceptor}" coef="1"/>'
         f'<joint joint="{prefix}v_{j.perceptor}" coef="-1"/></fixed>'
         for j in rt.joints

@@ -32,6 +32,7 @@ from mjsim import monitor as mon
 from mjsim import perceptors as pc
 from mjsim.commands import flat_commands
 from mjsim.field import BALL_RADIUS, OFFSIDE_X
+from mjsim.physics import Physics
 from mjsim.referee import BEAM_MODES, Referee, beam_pose, kickoff_offenders, start_spot, type_rule
 from mjsim.render import FrameWriter
 from mjsim.sexp import MAX_FRAME, FrameError, Sexp, atof, find, finite, parse, unframe
@@ -116,14 +117,15 @@ class Server:
     def __init__(self, *, sync: bool = False, agent_port: int = 3100, monitor_port: int = 3200,
                  realtime: bool | None = None, seed: int = 0, host: str = "127.0.0.1",
                  sync_timeout: float = 10.0, noise: bool = True,
-                 render_dir: str | None = None, render_every: int = 25) -> None:
+                 render_dir: str | None = None, render_every: int = 25,
+                 physics: Physics | None = None) -> None:
         self.sync = sync
         self.realtime = (not sync) if realtime is None else realtime
         self.seed = seed
         self.sync_timeout = sync_timeout
         self.noise = noise
         self.rng = np.random.default_rng([seed, 0])
-        self.world = World()
+        self.world = World(physics)
         self.referee = Referee()
         self.lock = threading.RLock()
         self._stop = threading.Event()
@@ -826,11 +828,13 @@ class ServerHandle:
 
 def start_server(*, sync: bool = True, agent_port: int = 0, monitor_port: int = 0,
                  seed: int = 0, realtime: bool | None = None, sync_timeout: float = 10.0,
-                 noise: bool = True, host: str = "127.0.0.1") -> ServerHandle:
+                 noise: bool = True, host: str = "127.0.0.1",
+                 physics: Physics | None = None) -> ServerHandle:
     """Start a server in a background thread; port 0 picks a free port.
 
     Returns a handle with ``.agent_port``, ``.monitor_port``, ``.snapshot()`` and ``.stop()``.
     """
     srv = Server(sync=sync, agent_port=agent_port, monitor_port=monitor_port, seed=seed,
-                 realtime=realtime, sync_timeout=sync_timeout, noise=noise, host=host)
+                 realtime=realtime, sync_timeout=sync_timeout, noise=noise, host=host,
+                 physics=physics)
     return ServerHandle(srv)

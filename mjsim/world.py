@@ -2,6 +2,8 @@
 
 Physics choices (rcssserver3d uses ODE with one 0.02 s ``dWorldStep`` per cycle):
 
+* (The values here are the ``default`` physics profile, see mjsim/physics.py and
+  config/physics.toml; ``calibrated`` follows rcssserver3d's recordings.)
 * Timestep 5 ms, 4 substeps per 20 ms cycle (10 ms x 2 let loaded feet slide 2 cm in the
   sway test), semi-implicit Euler (no joint damping or actuators, so ``implicitfast`` adds
   nothing but cost), Newton solver, elliptic friction cone (the pyramidal cone lets the feet
@@ -44,10 +46,9 @@ import numpy as np
 
 from mjsim import robot as rb
 from mjsim.field import BALL_MASS, BALL_RADIUS, FIELD_LENGTH, GOAL_DEPTH, GOAL_WIDTH
+from mjsim.physics import Physics, load
 
 CYCLE = 0.02
-TIMESTEP = 0.005
-SUBSTEPS = 4
 NOSLIP = 0
 #: Creep correction of the motors (1/s) and the largest reference lead it may act on (rad).
 HOLD_GAIN = 40.0
@@ -126,11 +127,11 @@ class _RobotState:
         return f"r{self.key}_"
 
 
-def _world_xml(robots: list[_RobotState]) -> str:
-    """Complete MJCF of the field with the given robots."""
+def _world_xml(robots: list[_RobotState], ph: Physics) -> str:
+    """Complete MJCF of the field with the given robots and physics."""
     bodies, tendons, acts = [], [], []
     for i, r in enumerate(robots):
-        b, t, a = rb.mjcf_robot(r.rtype, r.prefix, 1 << (i + 1), ALL_BITS)
+        b, t, a = rb.mjcf_robot(r.rtype, r.prefix, 1 << (i + 1), ALL_BITS, ph)
         bodies.append(b)
         tendons.append(t)
         acts.append(a)
@@ -155,16 +156,17 @@ def _world_xml(robots: list[_RobotState]) -> str:
     ]
     return f"""<mujoco model="mjsim">
   <compiler angle="radian" inertiafromgeom="true" autolimits="true"/>
-  <option timestep="{TIMESTEP}" gravity="0 0 {-GRAVITY}" integrator="Euler"
-          cone="elliptic" solver="Newton" iterations="50" ls_iterations="20"
+  <option timestep="{ph.timestep}" gravity="0 0 {-GRAVITY}" integrator="Euler"
+          cone="elliptic" impratio="{ph.impratio}" solver="Newton" iterations="50" ls_iterations="20"
           tolerance="1e-8" noslip_iterations="{NOSLIP}">
     <flag energy="disable" midphase="disable"/>
   </option>
   <size memory="{4 + len(robots)}M"/>
   <visual><headlight ambient="0.45 0.45 0.45" diffuse="0.6 0.6 0.6"/></visual>
   <default>
-    <geom solref="0.01 1" solimp="0.95 0.99 0.001" contype="{ALL_BITS}"
-          conaffinity="{ALL_BITS}" friction="1.0 0.005 0.0001" condim="3"/>
+    <geom solref="{rb.floats(ph.contact_solref)}" solimp="{rb.floats(ph.contact_solimp)}"
+          contype="{ALL_BITS}" conaffinity="{ALL_BITS}" friction="{ph.friction} 0.005 0.0001"
+          condim="3"/>
     <joint solreflimit="0.01 0.6" solimplimit="0.95 0.99 0.001"/>
   </default>
   <worldbody>
@@ -191,7 +193,9 @@ def _world_xml(robots: list[_RobotState]) -> str:
 class World:
     """The simulated field. Not thread-safe: one owner (the server loop) calls it."""
 
-    def __init__(self) -> None:
+    def __init__(self, physics: Physics | None = None) -> None:
+        #: the physical parameters (``None``: the profile of ``mjsim.physics.load()``)
+        self.physics = load() if physics is None else physics
         self._robots: dict[int, _RobotState] = {}
         self._next_key = 1
         self._time = 0.0
@@ -213,7 +217,7 @@ class World:
 
     def _build(self) -> None:
         robots = list(self._robots.values())
-        self.model = mujoco.MjModel.from_xml_string(_world_xml(robots))
+        self.model = mujoco.MjModel.from_xml_string(_world_xml(robots, self.physics))
         self.data = mujoco.MjData(self.model)
         m, d = self.model, self.data
         self._ball_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "ball")
@@ -551,7 +555,7 @@ class World:
         np.multiply(self._ball_v, -BALL_DRAG, out=self._ball_xfrc)
         self._apply_targets()
         bad_before = self._bad_qacc.number
-        mujoco.mj_step(m, d, nstep=SUBSTEPS)
+        mujoco.mj_step(m, d, nstep=self.physics.substeps)
         self._frp_cache = None
         self._geoms = None
         self._time += CYCLE
