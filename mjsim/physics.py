@@ -38,6 +38,10 @@ class Physics:
     motor_solimp: tuple[float, float, float] = (0.99, 0.99, 0.001)
     joint_damping: float = 0.0  # N m s/rad on every hinge
     armature: float = 0.0  # kg m^2 added to every hinge
+    #: a motor never pushes a joint further beyond its stop (so the stop brings it back and the
+    #: next command is accepted, as the bouncing ODE stop does); False: it holds it out there
+    stop_release: bool = False
+    joint_limit_solref: tuple[float, float] = (0.01, 0.6)  # joint stops (ODE: stop ERP 0.8, bounce 1)
 
     def __post_init__(self) -> None:
         if self.substeps < 1 or abs(self.timestep * self.substeps - 0.02) > 1e-9:
@@ -70,6 +74,8 @@ def _coerce(values: dict[str, Any]) -> dict[str, Any]:
             out[k] = tuple(float(x) for x in v)
         elif k == "substeps":
             out[k] = int(v)
+        elif k == "stop_release":
+            out[k] = bool(v)
         else:
             out[k] = float(v)
     return out

@@ -167,7 +167,7 @@ def _world_xml(robots: list[_RobotState], ph: Physics) -> str:
     <geom solref="{rb.floats(ph.contact_solref)}" solimp="{rb.floats(ph.contact_solimp)}"
           contype="{ALL_BITS}" conaffinity="{ALL_BITS}" friction="{ph.friction} 0.005 0.0001"
           condim="3"/>
-    <joint solreflimit="0.01 0.6" solimplimit="0.95 0.99 0.001"/>
+    <joint solreflimit="{rb.floats(ph.joint_limit_solref)}" solimplimit="0.95 0.99 0.001"/>
   </default>
   <worldbody>
     <geom name="ground" type="plane" size="60 60 0.1" condim="3" rgba="0.2 0.55 0.2 1"/>
@@ -521,7 +521,10 @@ class World:
                     r.ref_ok = True
             self._ref_reset = False
         q = qpos[self._qadr]
-        self.data.qvel[self._vadr] = self._targets + HOLD_GAIN * (self._qref - q)
+        t = self._targets
+        if self.physics.stop_release:  # no push further out of a stop
+            t = np.where(((q >= self._high) & (t > 0)) | ((q <= self._low) & (t < 0)), 0.0, t)
+        self.data.qvel[self._vadr] = t + HOLD_GAIN * (self._qref - q)
         qpos[self._vqadr] = 0.0
 
     def _advance_refs(self) -> None:
