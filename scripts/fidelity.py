@@ -107,12 +107,75 @@ def _fall(t: float) -> dict[str, float]:
     return {"lle5": -0.6, "rle5": -0.6} if t < 1.2 else {}
 
 
+def _replay(name: str) -> Profile:
+    """The joint velocities an agent walk sent, cycle by cycle (fixture ``NAME.commands.json``,
+    made by ``--capture``), replayed blindly from the zero pose."""
+    def profile(t: float) -> dict[str, float]:
+        trace = _trace(name)
+        k = round(t / CYCLE)
+        return dict(zip(_EFFECTORS, trace[k], strict=True)) if k < len(trace) else {}
+    return profile
+
+
+_TRACES: dict[str, list[list[float]]] = {}
+
+
+def _trace(name: str) -> list[list[float]]:
+    if name not in _TRACES:
+        _TRACES[name] = json.loads((FIXTURES / f"{name}.commands.json").read_text())["velocities"]
+    return _TRACES[name]
+
+
+#: agent walks whose commands are captured and replayed open loop: name -> nao3d walk arguments
+REPLAYS = {"replay-turn": ("turn", 0.0, 0.0), "replay-forward": (None, 0.5, 4.0)}
+
+
+def _replay_seconds(name: str) -> float:
+    p = FIXTURES / f"{name}.commands.json"
+    return len(json.loads(p.read_text())["velocities"]) * CYCLE if p.is_file() else 0.0
+
+
+def capture(name: str) -> Path:
+    """Run the agent's walk for replay ``name`` on the embedded simulator (default physics) and
+    store the hinge velocities it sent each cycle (from the start, beam cycle included)."""
+    import re
+
+    from agent.scenarios import walk as wk
+
+    walk, vx, seconds = REPLAYS[name]
+    sent: list[list[float]] = []
+    rx = re.compile(r"\((\w+) (-?[0-9.eE+-]+)\)")
+
+    class Recording(Connection):
+        def end_cycle(self, *commands: str) -> None:
+            vel = {m.group(1): float(m.group(2)) for m in rx.finditer("".join(commands))}
+            if any(e in vel for e in _EFFECTORS):
+                sent.append([round(vel.get(e, 0.0), 5) for e in _EFFECTORS])
+            super().end_cycle(*commands)
+
+    spec = wk.WalkSpec(walk, vx, 0.0, 0.0, seconds or 5.0, None, "coupled")
+    real = wk.Connection
+    wk.Connection = Recording  # type: ignore[misc]
+    try:
+        with embedded_server("default") as (host, port, mport):
+            wk.run_walk(spec, host, port, mport, 0, getup=False)
+    finally:
+        wk.Connection = real  # type: ignore[misc]
+    FIXTURES.mkdir(parents=True, exist_ok=True)
+    out = FIXTURES / f"{name}.commands.json"
+    out.write_text(json.dumps({"walk": walk, "vx": vx, "seconds": seconds, "effectors": _EFFECTORS,
+                               "velocities": sent}) + "\n")
+    return out
+
+
 OPEN_LOOP = {s.name: s for s in (
     OpenLoop("squat", 1.6, _squat, "both knees to 55 deg and back"),
     OpenLoop("sway", 2.0, _sway, "hip/ankle roll +-8 deg, 1 Hz"),
     OpenLoop("lift", 2.7, _lift, "weight on the right foot, left leg lifted"),
     OpenLoop("hipswing", 2.0, _hipswing, "hip yaw-pitch +-15 deg, 1 Hz, feet on the ground"),
     OpenLoop("fall", 1.2, _fall, "ankles pitched until the robot falls forward"),
+    *(OpenLoop(n, _replay_seconds(n), _replay(n), f"the commands of `nao3d walk {REPLAYS[n]}` replayed")
+      for n in REPLAYS if _replay_seconds(n) > 0),
 )}
 
 JOINTS = ("hj1", "hj2", "raj1", "raj2", "raj3", "raj4", "laj1", "laj2", "laj3", "laj4",
@@ -474,9 +537,14 @@ def main(argv: list[str] | None = None) -> int:
                     help="read the reference open-loop recordings from DIR (no rcssserver3d needed)")
     ap.add_argument("--calibrate", action="store_true", help="identify mjsim's physics (see above)")
     ap.add_argument("--max-evals", type=int, default=60, help="calibration: objective evaluations")
+    ap.add_argument("--capture", choices=tuple(REPLAYS),
+                    help="record an agent walk's commands for replay (a fixture), then exit")
     ap.add_argument("--json", action="store_true", help="one JSON object as the last line")
     a = ap.parse_args(argv)
     say = (lambda m: print(m, file=sys.stderr, flush=True)) if a.json else (lambda m: print(m, flush=True))
+    if a.capture:
+        say(f"wrote {capture(a.capture)}")
+        return 0
     groups = a.group or ["open", "walk", "getup"]
     names: list[str] = []
     if "open" in groups:
