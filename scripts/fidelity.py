@@ -213,10 +213,16 @@ def _parts(trainer: Trainer) -> dict[str, np.ndarray] | None:
     return None
 
 
-def record_open_loop(host: str, port: int, monitor_port: int, scen: OpenLoop) -> dict[str, Any]:
+Probe = Callable[[], tuple[float, dict[str, np.ndarray]] | None]
+
+
+def record_open_loop(host: str, port: int, monitor_port: int, scen: OpenLoop,
+                     probe: Probe | None = None) -> dict[str, Any]:
     """Run ``scen`` on a sync-mode server with no other agent; the recording as plain lists:
     ``t`` (s from the profile's start, monitor clock), ``torso`` (x y z m, then the 3x3 rotation
-    row by row), ``lfoot``/``rfoot`` (x y z), ``joints`` (deg, JOINTS order, every cycle)."""
+    row by row), ``lfoot``/``rfoot`` (x y z), ``joints`` (deg, JOINTS order, every cycle).
+    ``probe`` (in-process mjsim only) reads game time and poses from the simulator after every
+    cycle instead of the monitor stream (the same values, without parsing the scene graph)."""
     trainer = Trainer(host, monitor_port, timeout=10.0, retries=40, retry_delay=0.25).connect()
     conn = Connection(host, port, sync_mode=True, timeout=20.0, retries=40, retry_delay=0.25)
     samples: dict[int, dict[str, list[float]]] = {}
@@ -224,6 +230,15 @@ def record_open_loop(host: str, port: int, monitor_port: int, scen: OpenLoop) ->
     t0: float | None = None
 
     def poll() -> None:
+        if probe is not None:
+            got = probe()
+            if got is not None and t0 is not None:
+                k = round((got[0] - t0) / CYCLE)
+                p = got[1]
+                if k >= 0 and k not in samples:
+                    samples[k] = {"torso": [*p["torso"][:3, 3], *p["torso"][:3, :3].ravel()],
+                                  "lfoot": list(p["lfoot"][:3, 3]), "rfoot": list(p["rfoot"][:3, 3])}
+            return
         while True:
             try:
                 s = trainer.receive(timeout=0.0 if t0 is None else 0.001)
@@ -243,6 +258,9 @@ def record_open_loop(host: str, port: int, monitor_port: int, scen: OpenLoop) ->
         conn.handshake(0, 1, "fidelity")
         p = conn.step(beam(-2.0, 0.0, 0.0))
         trainer.play_mode("PlayOn")
+        if probe is not None:
+            conn.step()
+            trainer.close()
         for _ in range(SETTLE_CYCLES):
             p = conn.step()
             poll()
@@ -353,21 +371,51 @@ def rcss_server() -> Iterator[tuple[str, int, int]]:
 
 
 @contextmanager
-def embedded_server(physics: Any = None) -> Iterator[tuple[str, int, int]]:
+def embedded_handle(physics: Any = None) -> Iterator[Any]:
     """A fresh in-process mjsim in sync mode (``physics``: a mjsim.physics.Physics or a name)."""
     import mjsim  # only the script and the calibration use the simulator directly
     from mjsim.physics import Physics, load
 
     ph = physics if isinstance(physics, Physics) else load(physics)
     with mjsim.start_server(sync=True, noise=False, physics=ph) as h:
+        yield h
+
+
+@contextmanager
+def embedded_server(physics: Any = None) -> Iterator[tuple[str, int, int]]:
+    """:func:`embedded_handle` as (host, agent port, monitor port)."""
+    with embedded_handle(physics) as h:
         yield "127.0.0.1", h.agent_port, h.monitor_port
 
 
-def run_open(name: str, server: str, physics: Any = None) -> dict[str, Any]:
-    """One open-loop recording on ``server`` ('embedded' or 'rcssserver3d')."""
-    ctx = rcss_server() if server == "rcssserver3d" else embedded_server(physics)
-    with ctx as (host, port, mport):
-        return record_open_loop(host, port, mport, OPEN_LOOP[name])
+def _probe(handle: Any) -> Probe:
+    """Game time and torso/feet poses of the one robot, read from the in-process simulator."""
+    srv = handle.server
+
+    def probe() -> tuple[float, dict[str, np.ndarray]] | None:
+        with srv.lock:
+            keys = srv.world.robot_keys()
+            if not keys:
+                return None
+            out = {}
+            for part in ("torso", "lfoot", "rfoot"):
+                p = srv.world.body_pose(keys[0], part)
+                m = np.eye(4)
+                m[:3, :3], m[:3, 3] = p.rot, p.pos
+                out[part] = m
+            return float(srv.referee.game_time), out
+    return probe
+
+
+def run_open(name: str, server: str, physics: Any = None, fast: bool = True) -> dict[str, Any]:
+    """One open-loop recording on ``server`` ('embedded' or 'rcssserver3d'); ``fast``: the
+    embedded poses come from the simulator itself instead of its monitor stream."""
+    if server == "rcssserver3d":
+        with rcss_server() as (host, port, mport):
+            return record_open_loop(host, port, mport, OPEN_LOOP[name])
+    with embedded_handle(physics) as h:
+        return record_open_loop("127.0.0.1", h.agent_port, h.monitor_port, OPEN_LOOP[name],
+                                _probe(h) if fast else None)
 
 
 # ---------------------------------------------------------------------------------- agent runs
