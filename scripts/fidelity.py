@@ -216,11 +216,16 @@ def _parts(trainer: Trainer) -> dict[str, np.ndarray] | None:
 Probe = Callable[[], tuple[float, dict[str, np.ndarray]] | None]
 
 
+def _foot(m: np.ndarray) -> list[float]:
+    """x, y, z (m) and heading (deg) of a foot's 4x4 pose."""
+    return [*m[:3, 3], _yaw(m[:3, :3])]
+
+
 def record_open_loop(host: str, port: int, monitor_port: int, scen: OpenLoop,
                      probe: Probe | None = None) -> dict[str, Any]:
     """Run ``scen`` on a sync-mode server with no other agent; the recording as plain lists:
     ``t`` (s from the profile's start, monitor clock), ``torso`` (x y z m, then the 3x3 rotation
-    row by row), ``lfoot``/``rfoot`` (x y z), ``joints`` (deg, JOINTS order, every cycle).
+    row by row), ``lfoot``/``rfoot`` (x y z m, heading deg), ``joints`` (deg, JOINTS order, every cycle).
     ``probe`` (in-process mjsim only) reads game time and poses from the simulator after every
     cycle instead of the monitor stream (the same values, without parsing the scene graph)."""
     trainer = Trainer(host, monitor_port, timeout=10.0, retries=40, retry_delay=0.25).connect()
@@ -237,7 +242,7 @@ def record_open_loop(host: str, port: int, monitor_port: int, scen: OpenLoop,
                 p = got[1]
                 if k >= 0 and k not in samples:
                     samples[k] = {"torso": [*p["torso"][:3, 3], *p["torso"][:3, :3].ravel()],
-                                  "lfoot": list(p["lfoot"][:3, 3]), "rfoot": list(p["rfoot"][:3, 3])}
+                                  "lfoot": _foot(p["lfoot"]), "rfoot": _foot(p["rfoot"])}
             return
         while True:
             try:
@@ -252,7 +257,7 @@ def record_open_loop(host: str, port: int, monitor_port: int, scen: OpenLoop,
             p = _parts(trainer)
             if p is not None:
                 samples[k] = {"torso": [*p["torso"][:3, 3], *p["torso"][:3, :3].ravel()],
-                              "lfoot": list(p["lfoot"][:3, 3]), "rfoot": list(p["rfoot"][:3, 3])}
+                              "lfoot": _foot(p["lfoot"]), "rfoot": _foot(p["rfoot"])}
 
     try:
         conn.handshake(0, 1, "fidelity")
@@ -325,7 +330,9 @@ def relative(rec: dict[str, Any]) -> dict[str, Any]:
     rot = tor[:, 3:].reshape(-1, 3, 3)
     out["torso"] = np.concatenate([(tor[:, :3] - o) @ rz, (rz.T @ rot).reshape(-1, 9)], axis=1).tolist()
     for f in ("lfoot", "rfoot"):
-        out[f] = ((np.array(rec[f], dtype=float) - o) @ rz).tolist()
+        v = np.array(rec[f], dtype=float)
+        pos = (v[:, :3] - o) @ rz
+        out[f] = np.concatenate([pos, v[:, 3:] - math.degrees(yaw)], axis=1).tolist()
     return out
 
 
@@ -350,13 +357,15 @@ def compare_open_loop(emb: dict[str, Any], ref: dict[str, Any]) -> OpenLoopDiff:
     up_e, up_r = tor_e[:, 3:].reshape(-1, 3, 3)[:, :, 2], tor_r[:, 3:].reshape(-1, 3, 3)[:, :, 2]
     up_e = up_e / np.linalg.norm(up_e, axis=1, keepdims=True)  # (interpolated rotations)
     tilt = np.degrees(np.arccos(np.clip(np.sum(up_e * up_r, axis=1), -1, 1)))
-    feet = [np.linalg.norm(at(f) - np.array(ref[f], dtype=float)[ir], axis=1) for f in ("lfoot", "rfoot")]
+    feet = [np.linalg.norm(at(f)[:, :3] - np.array(ref[f], dtype=float)[ir, :3], axis=1)
+            for f in ("lfoot", "rfoot")]
     fe = np.concatenate(feet) * 100
     n = min(len(emb["joints"]), len(ref["joints"]))
     dj = np.array(emb["joints"][:n], dtype=float) - np.array(ref["joints"][:n], dtype=float)
     dj = dj[np.isfinite(dj)]
     re_, rr = tor_e[-1, 3:].reshape(3, 3), tor_r[-1, 3:].reshape(3, 3)
-    dyaw = (_yaw(re_) - _yaw(rr) + 180) % 360 - 180
+    # heading of the right (x) axis: defined for a robot lying on its front or back too
+    dyaw = (math.degrees(math.atan2(re_[1, 0], re_[0, 0]) - math.atan2(rr[1, 0], rr[0, 0])) + 180) % 360 - 180
     rms = lambda x: float(np.sqrt(np.mean(np.square(x))))  # noqa: E731
     return OpenLoopDiff(rms(dp), float(dp[-1]), rms(tilt), float(dyaw), rms(fe), rms(dj),
                         float(rr[2, 2]), float(re_[2, 2]))
