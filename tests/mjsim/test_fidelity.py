@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import sys
 from pathlib import Path
 from types import ModuleType
 
@@ -25,15 +26,28 @@ def _fidelity() -> ModuleType:
     spec = importlib.util.spec_from_file_location("fidelity", ROOT / "scripts" / "fidelity.py")
     assert spec is not None and spec.loader is not None
     mod = importlib.util.module_from_spec(spec)
+    sys.modules["fidelity"] = mod  # (dataclasses look their module up)
     spec.loader.exec_module(mod)
     return mod
 
 
 FID = _fidelity()
 
-#: scenario -> (torso RMS cm, feet RMS cm, tilt RMS deg, |yaw at the end| deg); filled from the
-#: calibrated physics' worst values (see the module docstring)
-TOLERANCES: dict[str, tuple[float, float, float, float]] = {}
+#: scenario -> (torso RMS cm, feet RMS cm, tilt RMS deg, |heading at the end| deg): 2x the worst
+#: of the calibrated physics on mujoco 4.0.1 and 4.1.0 (floors 0.5 cm / 0.5 deg / 1 deg heading).
+#: Measured (4.0.1 and 4.1.0 alike within 0.1): squat 0.3/0.15/0.2/0.0, sway 0.55/0.6/0.45/0.27,
+#: lift 3.7/1.3/5.7/1.8, hipswing 2.2/2.2/1.1/0.0 (default physics: tilt 12.9, the hip stuck
+#: beyond its stop), fall 2.6/1.0/3.6/0.0, replay-turn 0.9/0.9/1.3/6.7 (the turn's open-loop gap,
+#: not closed by the calibration: see README). replay-forward (0.5 m/s for 4 s, open loop) diverges
+#: on both servers (30 cm, 22 deg apart) and is left to fidelity.py.
+TOLERANCES: dict[str, tuple[float, float, float, float]] = {
+    "squat": (0.6, 0.5, 0.5, 1.0),
+    "sway": (1.2, 1.2, 1.0, 1.0),
+    "lift": (7.5, 2.6, 11.4, 3.7),
+    "hipswing": (4.4, 4.4, 2.2, 1.0),
+    "fall": (5.2, 2.0, 7.4, 1.0),
+    "replay-turn": (1.8, 1.8, 2.7, 13.4),
+}
 
 
 @pytest.mark.parametrize("name", sorted(TOLERANCES))
