@@ -1,8 +1,8 @@
 """Physical parameters of the embedded simulator, in named profiles (``config/physics.toml``).
 
-``default`` is the hand-chosen physics the project was developed with; ``calibrated`` (when
-present) is identified against rcssserver3d's open-loop recordings by ``scripts/fidelity.py
---calibrate``. A profile is picked by ``mjsim --physics NAME`` or ``MJSIM_PHYSICS=NAME``.
+``calibrated`` (the default) follows rcssserver3d's open-loop recordings (``scripts/fidelity.py``);
+``legacy`` is the hand-chosen physics the project was developed with before. A profile is picked by
+``mjsim --physics NAME`` or ``MJSIM_PHYSICS=NAME``.
 """
 
 from __future__ import annotations
@@ -17,6 +17,8 @@ import config
 
 #: Environment variable naming the profile when no ``--physics`` is given.
 ENV = "MJSIM_PHYSICS"
+#: The profile used when neither names one.
+DEFAULT_PROFILE = "calibrated"
 
 
 class PhysicsError(ValueError):
@@ -40,7 +42,7 @@ class Physics:
     armature: float = 0.0  # kg m^2 added to every hinge
     #: a motor never pushes a joint further beyond its stop (so the stop brings it back and the
     #: next command is accepted, as the bouncing ODE stop does); False: it holds it out there
-    stop_release: bool = False
+    stop_release: bool = True
     joint_limit_solref: tuple[float, float] = (0.01, 0.6)  # joint stops (ODE: stop ERP 0.8, bounce 1)
 
     def __post_init__(self) -> None:
@@ -89,12 +91,13 @@ def profiles() -> dict[str, dict[str, Any]]:
 
 
 def load(name: str | None = None) -> Physics:
-    """The profile ``name`` (None: ``$MJSIM_PHYSICS`` or ``default``)."""
-    name = name or os.environ.get(ENV) or "default"
+    """The profile ``name`` (None: ``$MJSIM_PHYSICS`` or :data:`DEFAULT_PROFILE`)."""
+    name = name or os.environ.get(ENV) or DEFAULT_PROFILE
     table = profiles()
     if name not in table:
         raise PhysicsError(f"no physics profile {name!r} (have: {', '.join(table)})")
     return Physics().with_values(**table[name])
 
 
+#: The calibrated physics (the dataclass defaults; config/physics.toml's ``calibrated`` repeats them).
 DEFAULT = Physics()

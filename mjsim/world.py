@@ -2,8 +2,8 @@
 
 Physics choices (rcssserver3d uses ODE with one 0.02 s ``dWorldStep`` per cycle):
 
-* (The values here are the ``default`` physics profile, see mjsim/physics.py and
-  config/physics.toml; ``calibrated`` follows rcssserver3d's recordings.)
+* (The values here are those of the physics profiles, mjsim/physics.py and config/physics.toml;
+  ``calibrated``, the default, adds ``stop_release``: see "Joint stops" below.)
 * Timestep 5 ms, 4 substeps per 20 ms cycle (10 ms x 2 let loaded feet slide 2 cm in the
   sway test), semi-implicit Euler (no joint damping or actuators, so ``implicitfast`` adds
   nothing but cost), Newton solver, elliptic friction cone (the pyramidal cone lets the feet
@@ -21,6 +21,9 @@ Physics choices (rcssserver3d uses ODE with one 0.02 s ``dWorldStep`` per cycle)
   joint does not wind up). Unloaded joints move exactly at the commanded rate (1 rad/s =
   1.15 deg per cycle, as upstream). Joint stops: MuJoCo limits, slightly elastic (ODE: stop
   ERP 0.8, bounce 1); commands are ignored while a joint is at or beyond a stop, as upstream.
+  With ``stop_release`` a motor does not push a joint further out of its stop, so the stop brings
+  it back in and the next command is accepted (ODE's bouncing stop does that; without it a joint
+  driven into a stop stayed there, every command ignored).
 * Unlike ODE, no auto-disable: robots placed by beam/init/trainer do not hover.
 * The robots have no self-collision; robots collide with each other, the ball, the goals.
 * Ball: radius 0.042 m, mass 0.026 kg, linear drag 0.01 N/(m/s) as in ball.rsg; rolling

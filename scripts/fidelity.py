@@ -136,7 +136,7 @@ def _replay_seconds(name: str) -> float:
 
 
 def capture(name: str) -> Path:
-    """Run the agent's walk for replay ``name`` on the embedded simulator (default physics) and
+    """Run the agent's walk for replay ``name`` on the embedded simulator (legacy physics) and
     store the hinge velocities it sent each cycle (from the start, beam cycle included)."""
     import re
 
@@ -157,7 +157,7 @@ def capture(name: str) -> Path:
     real = wk.Connection
     wk.Connection = Recording  # type: ignore[misc]
     try:
-        with embedded_server("default") as (host, port, mport):
+        with embedded_server("legacy") as (host, port, mport):
             wk.run_walk(spec, host, port, mport, 0, getup=False)
     finally:
         wk.Connection = real  # type: ignore[misc]
@@ -588,7 +588,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", help="comma-separated scenario names")
     ap.add_argument("--group", choices=("open", "walk", "getup"), action="append",
                     help="scenario groups (default: all)")
-    ap.add_argument("--physics", help="mjsim physics profile (default: $MJSIM_PHYSICS or 'default')")
+    ap.add_argument("--physics", help="mjsim physics profile (default: $MJSIM_PHYSICS or 'calibrated')")
     ap.add_argument("--record", type=Path, help="store the rcssserver3d open-loop recordings here")
     ap.add_argument("--from", dest="from_dir", type=Path,
                     help="read the reference open-loop recordings from DIR (no rcssserver3d needed)")
@@ -620,7 +620,7 @@ def main(argv: list[str] | None = None) -> int:
     have_rcss = find_rcssserver3d().path is not None
     if not have_rcss and a.from_dir is None:
         ap.error("no rcssserver3d found (" + find_rcssserver3d().reason + "); use --from DIR for open loop")
-    result: dict[str, Any] = {"physics": a.physics or os.environ.get("MJSIM_PHYSICS") or "default",
+    result: dict[str, Any] = {"physics": a.physics or os.environ.get("MJSIM_PHYSICS") or "calibrated",
                               "open_loop": {}, "agent": {}}
     refs: dict[str, dict[str, Any]] = {}
     open_names = [n for n in names if n in OPEN_LOOP]

@@ -12,16 +12,16 @@ from mjsim.physics import DEFAULT, Physics, PhysicsError, load, profiles
 from mjsim.world import World
 
 
-def test_profiles_load_and_default_is_the_old_physics() -> None:
-    assert {"default", "calibrated"} <= set(profiles())
-    assert load("default") == DEFAULT
-    cal = load("calibrated")
-    assert cal != DEFAULT and cal.stop_release
+def test_profiles_load_and_calibrated_is_the_default() -> None:
+    assert {"legacy", "calibrated"} <= set(profiles())
+    assert load("calibrated") == DEFAULT
+    legacy = load("legacy")
+    assert legacy != DEFAULT and not legacy.stop_release
 
 
 def test_env_picks_the_profile(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setenv("MJSIM_PHYSICS", "calibrated")
-    assert load() == load("calibrated")
+    monkeypatch.setenv("MJSIM_PHYSICS", "legacy")
+    assert load() == load("legacy")
     monkeypatch.delenv("MJSIM_PHYSICS")
     assert load() == DEFAULT
 
@@ -60,5 +60,5 @@ def _stop_and_back(ph: Physics) -> float:
 def test_stop_release_lets_a_joint_leave_its_stop() -> None:
     # upstream ignores commands while a joint is beyond its stop; ODE's bouncing stop brings it
     # back, so the next command moves it (rcssserver3d's hipswing recording: -28 deg)
-    assert _stop_and_back(DEFAULT) > 0.5  # stuck beyond the stop: every command ignored
-    assert _stop_and_back(DEFAULT.with_values(stop_release=True)) < -15.0
+    assert _stop_and_back(load("legacy")) > 0.5  # stuck beyond the stop: every command ignored
+    assert _stop_and_back(DEFAULT) < -15.0
