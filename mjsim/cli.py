@@ -33,8 +33,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--png-every", type=int, default=25, metavar="N",
                    help="render every N-th cycle (default 25 = 2 frames per simulated s)")
     p.add_argument("--physics", metavar="NAME", default=None,
-                   help=f"physics profile of config/physics.toml (default: ${ENV} or 'calibrated', "
-                        "which follows rcssserver3d; 'legacy': before the calibration)")
+                   help=f"physics profile of config/physics.toml (default: ${ENV} or 'default'; "
+                        "'calibrated' follows rcssserver3d closest, 'legacy': before it)")
     p.add_argument("-v", "--verbose", action="store_true", help="log every connection")
     return p
 

@@ -1,8 +1,9 @@
 """Physical parameters of the embedded simulator, in named profiles (``config/physics.toml``).
 
-``calibrated`` (the default) follows rcssserver3d's open-loop recordings (``scripts/fidelity.py``);
-``legacy`` is the hand-chosen physics the project was developed with before. A profile is picked by
-``mjsim --physics NAME`` or ``MJSIM_PHYSICS=NAME``.
+``calibrated`` follows rcssserver3d's open-loop recordings (``scripts/fidelity.py``); ``default``
+(used unless told otherwise) is its part the whole suite passes with (``stop_release``); ``legacy``
+is the physics before the calibration. A profile is picked by ``mjsim --physics NAME`` or
+``MJSIM_PHYSICS=NAME``.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import config
 #: Environment variable naming the profile when no ``--physics`` is given.
 ENV = "MJSIM_PHYSICS"
 #: The profile used when neither names one.
-DEFAULT_PROFILE = "calibrated"
+DEFAULT_PROFILE = "default"
 
 
 class PhysicsError(ValueError):
@@ -99,5 +100,5 @@ def load(name: str | None = None) -> Physics:
     return Physics().with_values(**table[name])
 
 
-#: The calibrated physics (the dataclass defaults; config/physics.toml's ``calibrated`` repeats them).
+#: The default physics (the dataclass defaults; config/physics.toml's ``default`` repeats them).
 DEFAULT = Physics()

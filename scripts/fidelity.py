@@ -469,18 +469,26 @@ def _has_getup() -> bool:
     return "getup" in COMMANDS
 
 
+def _measured(r: dict[str, Any]) -> tuple[float, float, float] | None:
+    """(dx m, dy m, dyaw deg) of a ``nao3d walk --json`` report (None: no ground truth)."""
+    m = r.get("measured")
+    if not isinstance(m, dict) or m.get("dx") is None:
+        return None
+    return float(m["dx"]), float(m["dy"]), float(m["dyaw"])
+
+
 def summarize_agent(name: str, r: dict[str, Any]) -> str:
     """One cell: distance/heading of a walk, stood/fell of a get-up."""
     if "error" in r:
         return f"error: {r['error']}"
     if name.startswith("getup"):
         return f"stood {r.get('stood')}/{r.get('trials')}"
-    m = r.get("measured") or r.get("measured_displacement")
+    m = _measured(r)
     fell = r.get("fell")
-    if not m:
+    if m is None:
         return "fell" if fell else "no pose"
-    x, y, yaw = m[:3] if isinstance(m, list) else (m.get("x"), m.get("y"), m.get("yaw"))
-    s = f"{math.hypot(x, y):.2f} m, {math.degrees(yaw):+.1f} deg"
+    x, y, yaw = m
+    s = f"{math.hypot(x, y):.2f} m, {yaw:+.1f} deg"
     return s + (" (fell)" if fell else "")
 
 
@@ -490,11 +498,11 @@ def agent_metric(name: str, r: dict[str, Any]) -> float | None:
         return None
     if name.startswith("getup"):
         return float(r.get("stood", 0))
-    m = r.get("measured") or r.get("measured_displacement")
-    if not m:
+    m = _measured(r)
+    if m is None:
         return None
-    x, y, yaw = m[:3] if isinstance(m, list) else (m.get("x"), m.get("y"), m.get("yaw"))
-    return abs(math.degrees(yaw)) if name == "walk-turn" else math.hypot(x, y)
+    x, y, yaw = m
+    return abs(yaw) if name == "walk-turn" else math.hypot(x, y)
 
 
 # ---------------------------------------------------------------------------------- calibration
@@ -588,7 +596,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", help="comma-separated scenario names")
     ap.add_argument("--group", choices=("open", "walk", "getup"), action="append",
                     help="scenario groups (default: all)")
-    ap.add_argument("--physics", help="mjsim physics profile (default: $MJSIM_PHYSICS or 'calibrated')")
+    ap.add_argument("--physics", help="mjsim physics profile (default: $MJSIM_PHYSICS or 'default')")
     ap.add_argument("--record", type=Path, help="store the rcssserver3d open-loop recordings here")
     ap.add_argument("--from", dest="from_dir", type=Path,
                     help="read the reference open-loop recordings from DIR (no rcssserver3d needed)")
@@ -620,7 +628,7 @@ def main(argv: list[str] | None = None) -> int:
     have_rcss = find_rcssserver3d().path is not None
     if not have_rcss and a.from_dir is None:
         ap.error("no rcssserver3d found (" + find_rcssserver3d().reason + "); use --from DIR for open loop")
-    result: dict[str, Any] = {"physics": a.physics or os.environ.get("MJSIM_PHYSICS") or "calibrated",
+    result: dict[str, Any] = {"physics": a.physics or os.environ.get("MJSIM_PHYSICS") or "default",
                               "open_loop": {}, "agent": {}}
     refs: dict[str, dict[str, Any]] = {}
     open_names = [n for n in names if n in OPEN_LOOP]

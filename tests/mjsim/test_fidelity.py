@@ -35,18 +35,18 @@ FID = _fidelity()
 
 #: scenario -> (torso RMS cm, feet RMS cm, tilt RMS deg, |heading at the end| deg): 2x the worst
 #: of the calibrated physics on mujoco 4.0.1 and 4.1.0 (floors 0.5 cm / 0.5 deg / 1 deg heading).
-#: Measured (4.0.1 and 4.1.0 alike within 0.1): squat 0.3/0.15/0.2/0.0, sway 0.55/0.6/0.45/0.27,
-#: lift 3.7/1.3/5.7/1.8, hipswing 2.2/2.2/1.1/0.0 (default physics: tilt 12.9, the hip stuck
-#: beyond its stop), fall 2.6/1.0/3.6/0.0, replay-turn 0.9/0.9/1.3/6.7 (the turn's open-loop gap,
-#: not closed by the calibration: see README). replay-forward (0.5 m/s for 4 s, open loop) diverges
-#: on both servers (30 cm, 22 deg apart) and is left to fidelity.py.
+#: Measured (4.0.1 and 4.1.0 alike within 0.03): squat 0.3/0.15/0.2/0.0, sway 0.45/0.52/0.39/0.25,
+#: lift 2.04/1.12/3.06/0.37, hipswing 0.37/0.88/0.69/0.0 (legacy physics: 2.8 cm, tilt 12.9, the
+#: hip stuck beyond its stop), fall 2.54/0.66/4.08/0.0, replay-turn 1.35/0.81/2.28/7.69 (the
+#: turn's open-loop gap, not closed by the calibration: see README). replay-forward (0.5 m/s for
+#: 4 s, open loop: 18 cm, 17 deg apart) diverges too fast for a fixture check: fidelity.py shows it.
 TOLERANCES: dict[str, tuple[float, float, float, float]] = {
     "squat": (0.6, 0.5, 0.5, 1.0),
-    "sway": (1.2, 1.2, 1.0, 1.0),
-    "lift": (7.5, 2.6, 11.4, 3.7),
-    "hipswing": (4.4, 4.4, 2.2, 1.0),
-    "fall": (5.2, 2.0, 7.4, 1.0),
-    "replay-turn": (1.8, 1.8, 2.7, 13.4),
+    "sway": (0.9, 1.1, 0.8, 1.0),
+    "lift": (4.1, 2.3, 6.2, 1.0),
+    "hipswing": (0.8, 1.8, 1.4, 1.0),
+    "fall": (5.1, 1.4, 8.2, 1.0),
+    "replay-turn": (2.7, 1.7, 4.6, 15.4),
 }
 
 

@@ -12,11 +12,12 @@ from mjsim.physics import DEFAULT, Physics, PhysicsError, load, profiles
 from mjsim.world import World
 
 
-def test_profiles_load_and_calibrated_is_the_default() -> None:
-    assert {"legacy", "calibrated"} <= set(profiles())
-    assert load("calibrated") == DEFAULT
-    legacy = load("legacy")
-    assert legacy != DEFAULT and not legacy.stop_release
+def test_profiles_load() -> None:
+    assert {"legacy", "default", "calibrated"} <= set(profiles())
+    assert load("default") == DEFAULT and DEFAULT.stop_release
+    legacy, cal = load("legacy"), load("calibrated")
+    assert not legacy.stop_release and legacy.with_values(stop_release=True) == DEFAULT
+    assert cal.impratio < DEFAULT.impratio and cal.with_values(impratio=DEFAULT.impratio) == DEFAULT
 
 
 def test_env_picks_the_profile(monkeypatch: pytest.MonkeyPatch) -> None:
