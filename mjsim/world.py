@@ -2,8 +2,9 @@
 
 Physics choices (rcssserver3d uses ODE with one 0.02 s ``dWorldStep`` per cycle):
 
-* (The values here are those of the physics profiles, mjsim/physics.py and config/physics.toml;
-  ``calibrated``, the default, adds ``stop_release``: see "Joint stops" below.)
+* (The values here are the ``legacy`` physics profile, mjsim/physics.py and config/physics.toml;
+  ``default`` adds ``stop_release`` (see the joint stops below), ``calibrated`` also softer
+  friction, ``impratio`` 0.05, identified against rcssserver3d's recordings.)
 * Timestep 5 ms, 4 substeps per 20 ms cycle (10 ms x 2 let loaded feet slide 2 cm in the
   sway test), semi-implicit Euler (no joint damping or actuators, so ``implicitfast`` adds
   nothing but cost), Newton solver, elliptic friction cone (the pyramidal cone lets the feet
