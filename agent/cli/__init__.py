@@ -6,7 +6,7 @@ import argparse
 import sys
 from collections.abc import Callable, Sequence
 
-from agent.cli import ping, walk
+from agent.cli import getup, ping, walk
 from agent.errors import AgentError
 
 #: name → (configure parser, run); ``run(args)`` returns the exit status.
@@ -14,6 +14,7 @@ COMMANDS: dict[str, tuple[Callable[[argparse.ArgumentParser], None],
                           Callable[[argparse.Namespace], int]]] = {
     "ping": (ping.configure, ping.run),
     "walk": (walk.configure, walk.run),
+    "getup": (getup.configure, getup.run),
 }
 
 
