@@ -9,16 +9,22 @@ upright (up-z ≥ 0.9 from the ground truth, the fall detector not fallen) and s
 
 from __future__ import annotations
 
+import json
 import math
+import subprocess
+import sys
 
 import pytest
 
 import mjsim
 from agent import CycleTimeout, Trainer
+from agent.cli import main
 from agent.comm.connection import Connection
 from agent.comm.perception import Perception
+from agent.comm.trainer import AgentPose, MonitorState
 from agent.model import joint_specs
 from agent.runtime import Player
+from agent.scenarios.getup import _Judge, trial_setups
 from agent.settings import load_settings
 from agent.skills.action import Action
 from agent.skills.getup import GetUp, KeyFrame, crouch_pose, sequence
@@ -211,3 +217,81 @@ def test_sequences_are_well_formed() -> None:
                     assert spec.low < v < spec.high, f"{side} {f.name}: {name} {math.degrees(v):.0f}°"
     with pytest.raises(ValueError):
         GetUp(0, "left", leg_bend=0.04)
+
+
+# --- the `nao3d getup` command -------------------------------------------------------------------
+
+
+def test_cli_embedded_json_last_line() -> None:
+    """No --server starts the embedded simulator; two different falls, both stood, one JSON line."""
+    out = subprocess.run([sys.executable, "-m", "agent.cli", "getup", "front", "--trials", "2", "--json"],
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    doc = json.loads(out.stdout.strip().splitlines()[-1])
+    assert set(doc) == {"side", "type", "trials", "stood", "seconds"}
+    assert (doc["side"], doc["type"], doc["trials"], doc["stood"]) == ("front", 0, 2, 2)
+    assert len(doc["seconds"]) == 2 and all(1.0 < s < LIMIT for s in doc["seconds"])
+    assert "trial 2/2" in out.stderr  # progress goes to stderr with --json
+
+
+def test_cli_trials_differ() -> None:
+    setups = trial_setups("back", 10)
+    assert len({(s.x, s.y, s.heading_deg, s.tip_deg) for s in setups}) == 10
+    assert all(s.x < 0 and -50 <= s.tip_deg <= -40 for s in setups)  # own half; tipping backwards
+    assert setups == trial_setups("back", 10) != trial_setups("back", 10, seed=1)
+
+
+@pytest.mark.parametrize(("side", "robot_type"), [("back", 0), ("front", 0)])
+def test_cli_on_server(request: pytest.FixtureRequest, server: ServerUnderTest, capsys: pytest.CaptureFixture[str],
+                       side: str, robot_type: int) -> None:
+    _known_on_rcss(request, server, side, robot_type)
+    host, port, mport = server.addr
+    rc = main(["getup", side, "--type", str(robot_type), "--trials", "2", "--server", f"{host}:{port}",
+               "--monitor-port", str(mport)])
+    text = capsys.readouterr().out
+    assert "stood (upright and still for 1 s) in 2 of 2 trial(s)" in text, text
+    assert rc == 0
+
+
+class _FakeTruth:
+    """A monitor stream of one robot whose torso follows a given path."""
+
+    side, unum = "left", 1
+
+    def __init__(self) -> None:
+        self.latest: object = None
+
+    def put(self, up_z: float, x: float) -> None:
+        m = [1.0, 0, 0, 0, 0, 1.0, 0, 0, 0, 0, up_z, 0, x, 0.0, 0.3, 1.0]
+        self.latest = MonitorState(False, None, None, None, None, None, None, None, None,
+                                   (AgentPose("left", 1, 0, tuple(m)),))
+
+
+def test_judge_wants_upright_and_still_for_a_second() -> None:
+    truth = _FakeTruth()
+    judge = _Judge(truth)  # type: ignore[arg-type]
+    t = 0.0
+    for _ in range(60):  # upright but sliding 1 cm per cycle: never still for a second
+        truth.put(1.0, t / 2)
+        t += CYCLE
+        assert not judge.observe(t)
+    for _ in range(40):  # still, but lying
+        truth.put(0.2, 0.3)
+        t += CYCLE
+        assert not judge.observe(t)
+    stood = []
+    for _ in range(60):  # upright and still
+        truth.put(0.99, 0.3)
+        t += CYCLE
+        stood.append(judge.observe(t))
+    assert stood.index(True) == 50 and judge.since == pytest.approx(t - 59 * CYCLE)
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["getup", "front", "--trials", "0"], "--trials"),
+    (["getup", "back", "--server", "nohost"], "HOST:PORT"),
+])
+def test_cli_bad_arguments(argv: list[str], message: str, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(argv) == 1
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and message in err
