@@ -56,4 +56,5 @@ def _summary(r: GetupReport, say: object) -> None:
     times = [x.seconds for x in r.results if x.seconds is not None]
     took = f"; began standing {min(times):.2f}–{max(times):.2f} s after the fall" if times else ""
     out(f"stood (upright and still for {STAND_SECONDS:g} s) in {r.stood} of {len(r.results)} trial(s) "
-        f"from the {r.side}, type {r.robot_type}, on {r.server}{took}")
+        f"from the {r.side}, type {r.robot_type}, on {r.server}{took}; "
+        f"{r.lost_cycles} cycle(s) lost, {r.late_cycles} late")

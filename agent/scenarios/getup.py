@@ -103,6 +103,8 @@ class GetupReport:
     robot_type: int
     server: str
     results: tuple[TrialResult, ...]
+    lost_cycles: int = 0  # server cycles the connection saw missing (real-time mode: the agent was late)
+    late_cycles: int = 0  # perceptions that piled up and were skipped
 
     @property
     def stood(self) -> int:
@@ -215,7 +217,8 @@ def run_getup(side: str, host: str, port: int, monitor_port: int, robot_type: in
             say(f"trial {i}/{trials}: beamed to ({setup.x:.1f}, {setup.y:.1f}, {setup.heading_deg:.0f}°), "
                 f"ankles tipped to {setup.tip_deg:.0f}°, fell on its {r.landed_on}: {how}, "
                 f"{r.attempts} attempt(s)")
+        stats = conn.stats
     finally:
         conn.close()
         trainer.close()
-    return GetupReport(side, robot_type, label, tuple(results))
+    return GetupReport(side, robot_type, label, tuple(results), stats.lost, stats.late)

@@ -158,7 +158,9 @@ FRONT_TYPES = [0, 1, 2, 3, 4]
 BACK_TYPES = [0, 1, 2, 4]
 
 #: get-ups known to fail on rcssserver3d 0.7.3 (sync mode), as measured with the motions as they
-#: are (the robot still lies after 2 attempts; up-z = the torso's up axis from the monitor)
+#: are (the robot still lies after 2 attempts; up-z = the torso's up axis from the monitor);
+#: re-measured with ``nao3d getup`` (10 falls each): 0 of 10 stood for each of these. Why: see
+#: agent/skills/getup.py (ODE's sticking contacts stall the sliding phases).
 RCSS_KNOWN = {
     ("front", 0): "still lying on its front after 2 attempts (5.5 s), up-z 0.23",
     ("front", 1): "still lying on its front after 2 attempts (5.9 s), up-z 0.27",
