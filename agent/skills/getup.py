@@ -11,7 +11,18 @@ Both motions lean on the hip yaw-pitch joints (lj1 near -90°): with the legs op
 the trunk can lean over the feet although the hip pitch stops at 100°. The key frames were
 designed by hand on the embedded simulator (mjsim) and their angles and timings then tuned there
 by a CMA-ES search over falls of several kinds and all robot types (the last, quick push up into
-the squat is a little dynamic). They rely on there being no self-collision (as in rcssserver3d).
+the squat is a little dynamic). They rely on there being no self-collision (as in rcssserver3d
+before kick-off; in play rcssserver3d freezes joints whose boxes sink into each other > 4 cm).
+
+On rcssserver3d 0.7.3 (ODE) the front get-up fails for every type and the back one for types
+1-3 (issue #12; ``nao3d getup SIDE --server ...`` measures it). Watched from the monitor: ODE's
+contacts have mu = infinity and slide only by force-dependent slip (5e-3 m/s per N), so the
+phases that drag a loaded contact over the ground stall the 10 N m motors - the frog's knees
+(lj1 at -19° of -89° at the end of its frame), the push (knee at -95° of -48°), the closing of
+the frog legs in the squat. From the back the legs close only after the squat, and closing lj1
+with the feet stuck pitches the pelvis back: types 1-3 end the squat leaning back 20° with the
+mass behind the heels and fall on their backs (types 0 and 4 stay over their feet). The embedded
+simulator's mu = 1 lets those contacts slide, which is why the motions pass there.
 """
 
 from __future__ import annotations
