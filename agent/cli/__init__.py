@@ -6,7 +6,7 @@ import argparse
 import sys
 from collections.abc import Callable, Sequence
 
-from agent.cli import match, optimize, ping, team, walk
+from agent.cli import getup, match, optimize, ping, team, walk
 from agent.errors import AgentError
 
 #: name → (configure parser, run); ``run(args)`` returns the exit status.
@@ -14,9 +14,10 @@ COMMANDS: dict[str, tuple[Callable[[argparse.ArgumentParser], None],
                           Callable[[argparse.Namespace], int]]] = {
     "ping": (ping.configure, ping.run),
     "walk": (walk.configure, walk.run),
-    "optimize": (optimize.configure, optimize.run),
+    "getup": (getup.configure, getup.run),
     "team": (team.configure, team.run),
     "match": (match.configure, match.run),
+    "optimize": (optimize.configure, optimize.run),
 }
 
 
