@@ -13,7 +13,7 @@ name: nao3d-match
 
 services:
   rcssserver3d:
-    image: localhost/rcssserver3d:0.7.3
+    image: rcssserver3d:0.7.3  # short names: podman finds localhost/..., docker its own
     network_mode: host
     environment:
       SYNC: "1"  # the teams send (syn): the server waits for all of them every cycle
@@ -21,7 +21,7 @@ services:
       MONITOR_PORT: "${NAO3D_MONITOR_PORT:-3200}"
 
   match:
-    image: localhost/nao3d:latest
+    image: nao3d:latest
     network_mode: host
     depends_on:
       - rcssserver3d
