@@ -4,7 +4,7 @@ CMA-ES minimises, so every cost is "lower is better"; each task has a ``penalty`
 job (crash, hang, no JSON) that is worse than any cost a finished job can give, so a broken
 candidate never wins and never stops the run. Tasks run the real trials in their own processes:
 ``nao3d walk ... --json`` (the walk starts the embedded simulator itself, or joins ``--server``)
-and the get-up trial of :mod:`agent.optimise.getup_trial`.
+and the get-up trials of ``nao3d getup``.
 """
 
 from __future__ import annotations
@@ -163,24 +163,25 @@ GETUP_FAILED = 3.0
 
 
 def getup(space: ParamSpace, server: ServerSpec, trials: int = 1, timeout: float = 180.0) -> Task:
-    """Get up from the front and from the back, ``trials`` times each with different seeds; cost
-    per trial = time / GETUP_MAX_SECONDS if standing again, 2 if not, 3 if the run failed."""
+    """Get up from the front and from the back (``nao3d getup SIDE --trials N``: each trial from
+    another fall); cost per trial = time / GETUP_MAX_SECONDS if it stood, 2 if not, 3 if the run failed."""
 
     def jobs(values: Mapping[str, float], seed: int) -> list[Job]:
-        return [Job(server.wrap(("{python}", "-m", "agent.optimise.getup_trial", side, "--type",
-                                 str(space.robot_type), "--config", CONFIG_ARG, "--seed", str(seed + 2 * k + j),
-                                 *server.walk_args())),
-                    timeout, f"get up from the {side}")
-                for k in range(trials) for j, side in enumerate(("front", "back"))]
+        return [Job(server.wrap(("{python}", "-m", "agent.cli", "getup", side, "--trials", str(trials), "--type",
+                                 str(space.robot_type), "--config", CONFIG_ARG, "--seed", str(seed + j),
+                                 "--json", *server.walk_args())),
+                    timeout * trials, f"get up from the {side}")
+                for j, side in enumerate(("front", "back"))]
 
     def score(results: Sequence[JobResult]) -> float:
         costs = []
         for r in results:
             d = r.data or {}
-            if not r.ok or "ok" not in d:
-                costs.append(GETUP_FAILED)
+            seconds = d.get("seconds")
+            if not r.ok or not isinstance(seconds, list) or len(seconds) != trials:
+                costs += [GETUP_FAILED] * trials
             else:
-                costs.append(float(d["seconds"]) / GETUP_MAX_SECONDS if d["ok"] else 2.0)
+                costs += [2.0 if s is None else float(s) / GETUP_MAX_SECONDS for s in seconds]
         return sum(costs) / len(costs)
 
     return Task("getup", jobs, score, GETUP_FAILED, "mean get-up time / 40 s, 2 for a failure")

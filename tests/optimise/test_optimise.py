@@ -236,9 +236,10 @@ def test_getup_task_runs_a_real_trial_on_the_embedded_simulator() -> None:
     assert [j.label for j in jobs] == ["get up from the front", "get up from the back"]
     r = run_job(jobs[0], space.toml(space.start_unit()))
     assert r.ok, r.error
-    assert r.data is not None and r.data["ok"] is True and r.data["side"] == "front"
-    assert 0.5 < r.data["seconds"] < 40.0
-    assert task.score([r, r]) == pytest.approx(r.data["seconds"] / 40.0)
+    assert r.data is not None and r.data["stood"] == 1 and r.data["side"] == "front"
+    (seconds,) = r.data["seconds"]
+    assert 0.5 < seconds < 40.0
+    assert task.score([r, r]) == pytest.approx(seconds / 40.0)
 
 
 def test_paper_walks_cost_is_the_end_pose_error() -> None:
