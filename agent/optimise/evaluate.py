@@ -97,8 +97,8 @@ def run_job(job: Job, config_text: str) -> JobResult:
         os.unlink(path)
 
 
-def _kill_group(proc: subprocess.Popen[str]) -> None:
-    """End a hung job and everything it started (its process group): TERM, then KILL."""
+def _end_group(proc: subprocess.Popen[str]) -> None:
+    """End a job and everything it started (its process group): TERM, then KILL."""
     for sig in (signal.SIGTERM, signal.SIGKILL):
         try:
             os.killpg(proc.pid, sig)
@@ -109,6 +109,11 @@ def _kill_group(proc: subprocess.Popen[str]) -> None:
             break
         except subprocess.TimeoutExpired:
             continue
+
+
+def _kill_group(proc: subprocess.Popen[str]) -> None:
+    """End a hung job's process group and collect what it printed."""
+    _end_group(proc)
     proc.communicate()
 
 
@@ -117,16 +122,7 @@ def kill_running() -> None:
     with _LIVE_LOCK:
         procs = list(_LIVE)
     for proc in procs:
-        for sig in (signal.SIGTERM, signal.SIGKILL):
-            try:
-                os.killpg(proc.pid, sig)
-            except ProcessLookupError:
-                break
-            try:
-                proc.wait(timeout=5)
-                break
-            except subprocess.TimeoutExpired:
-                continue
+        _end_group(proc)
 
 
 Runner = Callable[[Sequence[tuple[Job, str]], Callable[[int, JobResult], None]], list[JobResult]]
