@@ -23,6 +23,7 @@ from agent.runtime.team import BehaviourFactory, PlayerSummary, Team
 TOUCH_RADIUS = 0.25  # m, torso centre to ball centre, horizontal
 STRIDE = 0.1  # m: walked distance is counted in steps of at least this
 JUMP = 1.0  # m between two samples: moved by the server, not walked
+BALL_MOVED = 0.05  # m: the ball has moved (not just settled) once this far from its start
 PREPARE_CYCLES = 100  # cycles for the players to beam and land before the kick-off
 TEAM_NAMES = ("nao3dA", "nao3dB")
 
@@ -71,6 +72,12 @@ class MatchReport:
     agents: tuple[dict[str, Any], ...]
     ball_path: tuple[tuple[float, float], ...] = ()
     tracks: dict[str, tuple[tuple[float, float], ...]] = field(default_factory=dict)
+    #: simulated s from kick-off to the first contact (a torso within TOUCH_RADIUS of the ball)
+    first_touch: float | None = None
+    #: simulated s from kick-off until the ball first lay more than BALL_MOVED from its start
+    first_ball_move: float | None = None
+    #: wall-clock s of the played part (kick-off to the end), for simulated s per wall s
+    wall_seconds: float = 0.0
 
     @property
     def ball_travel(self) -> float:
@@ -94,7 +101,9 @@ class MatchReport:
         return {"score": list(self.score), "ball_start": r(self.ball_start), "ball_end": r(self.ball_end),
                 "ball_moved": round(self.ball_moved, 4),
                 "ball_travel": round(self.ball_travel, 4), "seconds": round(self.seconds, 2),
-                "server": self.server, "agents": list(self.agents)}
+                "first_touch": None if self.first_touch is None else round(self.first_touch, 2),
+                "first_ball_move": None if self.first_ball_move is None else round(self.first_ball_move, 2),
+                "wall_seconds": round(self.wall_seconds, 2), "server": self.server, "agents": list(self.agents)}
 
     def json_line(self) -> str:
         return json.dumps(self.as_json())
@@ -111,9 +120,10 @@ def _agent_row(s: PlayerSummary, track: AgentTrack | None) -> dict[str, Any]:
 def run_match(players: int, seconds: float, behaviour: BehaviourFactory, host: str | None = None,
               port: int = 3100, monitor_port: int = 3200, robot_type: int = 0,
               progress: Callable[[str], None] | None = None, progress_every: float = 10.0,
-              wall_timeout: float | None = None) -> MatchReport:
+              wall_timeout: float | None = None, opponent: BehaviourFactory | None = None) -> MatchReport:
     """Play ``seconds`` of simulated time between two teams of ``players``; ``host`` None starts
-    the embedded simulator (sync mode) and stops it afterwards. Raises :class:`AgentError` if a
+    the embedded simulator (sync mode) and stops it afterwards. ``opponent`` is the second team's
+    behaviour (default: ``behaviour``, a copy of the first team). Raises :class:`AgentError` if a
     player fails or the match stalls (no monitor message for 30 s)."""
     if not (seconds > 0 and math.isfinite(seconds)):
         raise ValueError(f"seconds must be positive, got {seconds}")
@@ -127,8 +137,8 @@ def run_match(players: int, seconds: float, behaviour: BehaviourFactory, host: s
             host, port, monitor_port = embedded.host, embedded.port, embedded.monitor_port
         label = f"{'embedded' if embedded else 'server'} {host}:{port}"
         trainer = Trainer(host, monitor_port, timeout=30.0, retries=40, retry_delay=0.25).connect()
-        for name in TEAM_NAMES:
-            teams.append(Team(name, players, behaviour, host, port, robot_type).start())
+        for name, make in zip(TEAM_NAMES, (behaviour, opponent or behaviour), strict=True):
+            teams.append(Team(name, players, make, host, port, robot_type).start())
             say(f"{name}: {players} player(s) joined")
         trainer.request_full_state()
         tracks: dict[tuple[str, int], AgentTrack] = {}
@@ -156,22 +166,31 @@ def run_match(players: int, seconds: float, behaviour: BehaviourFactory, host: s
         t0 = st.time
         ball_start = st.ball
         last_say = t0
+        first_touch = first_move = None
         wall0 = time.monotonic()
         while st.time is None or st.time < t0 + seconds:
             st = next_state()
+            now = (st.time or t0) - t0
             if st.ball is not None:
                 ball_path.append((st.ball[0], st.ball[1]))
+                if first_move is None and ball_start is not None and math.hypot(
+                        st.ball[0] - ball_start[0], st.ball[1] - ball_start[1]) > BALL_MOVED:
+                    first_move = now
             for a in st.agents:
                 if a.unum is None:
                     continue
                 x, y, _ = a.position
-                tracks.setdefault((a.side, a.unum), AgentTrack()).add(x, y, st.ball)
+                tr = tracks.setdefault((a.side, a.unum), AgentTrack())
+                tr.add(x, y, st.ball)
+                if first_touch is None and tr.touches:
+                    first_touch = now
             if st.time is not None and st.time - last_say >= progress_every:
                 last_say = st.time
                 say(f"t = {st.time - t0:.0f} s, score {st.score_left or 0}:{st.score_right or 0}, "
                     f"{st.play_mode_name}, ball at ({st.ball[0]:.2f}, {st.ball[1]:.2f})" if st.ball else "")
             if wall_timeout is not None and time.monotonic() - wall0 > wall_timeout:
                 raise AgentError(f"the match took longer than {wall_timeout:.0f} s of wall time")
+        wall = time.monotonic() - wall0
         rows: list[dict[str, Any]] = []
         for t in teams:
             t.stop()
@@ -182,7 +201,8 @@ def run_match(players: int, seconds: float, behaviour: BehaviourFactory, host: s
             raise AgentError("player(s) failed: " + "; ".join(errors))
         return MatchReport((st.score_left or 0, st.score_right or 0), ball_start, st.ball,
                            (st.time or t0) - t0, label, tuple(rows), tuple(ball_path),
-                           {f"{side} {u}": tuple(tr.path) for (side, u), tr in tracks.items()})
+                           {f"{side} {u}": tuple(tr.path) for (side, u), tr in tracks.items()},
+                           first_touch, first_move, wall)
     finally:
         for t in teams:
             t.stop()
