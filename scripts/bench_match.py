@@ -17,7 +17,8 @@ agent decides, localises and walks): (c) the think time per cycle of the full so
 p95, next to the walk-only think time (parse + world + walk + encode) measured in the same run.
 Rounds alternate between the servers; figures are best and median of the rounds. Never asserts.
 
-    python scripts/bench_match.py [--rcss | --server HOST:PORT] [--half-seconds 60] [--rounds 2] [--quick] [--json]
+    python scripts/bench_match.py [--rcss | --server HOST:PORT] [--half-seconds 60] [--rounds 2] [--vs idle,copy]
+                                [--quick] [--json]
 """
 
 from __future__ import annotations
@@ -148,11 +149,15 @@ def main() -> None:
     ref.add_argument("--server", metavar="HOST:PORT", help="also play on this running server (sync mode)")
     ap.add_argument("--monitor-port", type=int, help="the --server's monitor port (default PORT + 100)")
     ap.add_argument("--no-embedded", action="store_true", help="play on the reference server only")
+    ap.add_argument("--vs", default="idle,copy", help="opponents to play: idle, copy or both")
     ap.add_argument("--think-cycles", type=int, default=3000, help="cycles of each think-time loop")
     ap.add_argument("--quick", action="store_true", help="20 s halves, 1 round, 1000 think cycles")
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     a = ap.parse_args()
     half, rounds, cycles = (20.0, 1, 1000) if a.quick else (a.half_seconds, a.rounds, a.think_cycles)
+    kinds = [k for k in a.vs.split(",") if k]
+    if not kinds or set(kinds) - {"idle", "copy"}:
+        raise SystemExit(f"--vs takes idle and/or copy, got {a.vs!r}")
     if not (0 < half <= 600 and 1 <= rounds <= 10 and cycles > SKIP):
         raise SystemExit("--half-seconds in (0, 600], --rounds 1..10, --think-cycles > 200")
     say = (lambda _m: None) if a.json else print
@@ -169,7 +174,7 @@ def main() -> None:
     say(f"2 v 2, halves of {half:g} simulated s (short halves: goals per {half:g} s half), {rounds} round(s)")
     runs: dict[str, dict[str, list[dict[str, Any]]]] = {s: {"idle": [], "copy": []} for s in servers}
     for r in range(rounds):
-        for kind in ("idle", "copy"):
+        for kind in kinds:
             for label, target in servers.items():
                 try:
                     rep = match(target, half, kind == "idle")

@@ -27,6 +27,11 @@ def test_two_v_two_match(server: ServerUnderTest, capsys: pytest.CaptureFixture[
         assert a["cycles"] >= SECONDS / CYCLE  # stepped through the whole match
         assert a["lost"] == 0  # sync mode: no cycle skipped
     assert min(a["min_ball_distance"] for a in agents) < 0.3  # somebody reached the ball
+    # a contact (torso within 0.25 m) was counted, so the first one has a time within the match
+    assert sum(a["touches"] for a in agents) >= 1
+    assert out["first_touch"] is not None and 0.0 < out["first_touch"] <= out["seconds"]
+    assert out["first_ball_move"] is not None and 0.0 < out["first_ball_move"] <= out["seconds"]
+    assert out["wall_seconds"] > 0.0
     assert out["ball_travel"] > 0.02  # the ball at rest does not move: somebody moved it
     assert len(out["ball_start"]) == 3 and len(out["ball_end"]) == 3
     assert len(out["score"]) == 2
