@@ -171,7 +171,8 @@ def main() -> None:
         servers["rcssserver3d"] = local_rcss
     if not servers:
         raise SystemExit("no server: drop --no-embedded or give --rcss / --server")
-    say(f"2 v 2, halves of {half:g} simulated s (short halves: goals per {half:g} s half), {rounds} round(s)")
+    short = " (short halves, the rules' are 300 s)" if half < 300 else ""
+    say(f"2 v 2, halves of {half:g} simulated s{short}: goals per {half:g} s half, {rounds} round(s)")
     runs: dict[str, dict[str, list[dict[str, Any]]]] = {s: {"idle": [], "copy": []} for s in servers}
     for r in range(rounds):
         for kind in kinds:
