@@ -87,7 +87,9 @@ def test_independent_mode_walks(server: ServerUnderTest) -> None:
     _check_scripted(r, "turn η=0° independent hips", YAW_TOL_INDEPENDENT)
 
 
-def test_omnidirectional_3m_forward(server: ServerUnderTest) -> None:
+def test_omnidirectional_3m_forward(request: pytest.FixtureRequest, server: ServerUnderTest) -> None:
+    xfail_on_rcss(request, server, "issue #12: at 0.5 m/s type 0 falls on rcssserver3d in some runs (after 10.6 s "
+                  "and 12.6 s of walking in 2 of about 8 runs; 3.4-3.9 m in 10 s otherwise)")
     r = run_walk(WalkSpec(vx=0.5, seconds=10.0), *server.addr, max_seconds=60)
     assert not r.fell, f"fell on its {r.fall_side}"
     assert r.measured is not None
