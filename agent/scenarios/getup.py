@@ -151,10 +151,11 @@ class _Judge:
         return self.window[0][0] if self.window else None
 
 
-def _trial(player: Player, truth: Truth, robot_type: int, side: str, setup: TrialSetup,
-           leg_bend: float) -> TrialResult:
-    """Crouch, beam, tip over on ``side``, get up, and judge from the ground truth."""
-    world = player.world
+def tip_over(player: Player, robot_type: int, leg_bend: float, beam: tuple[float, float, float],
+             tip_deg: float) -> None:
+    """Crouch, beam to ``beam`` (x, y in m, heading in degrees), tip over by driving the ankle
+    pitch to ``tip_deg`` until the fall detector reports the fall (still falling then, as after a
+    fall while walking)."""
     servo = Servo(robot_type)
     pose = crouch_pose(robot_type, leg_bend)
 
@@ -162,13 +163,20 @@ def _trial(player: Player, truth: Truth, robot_type: int, side: str, setup: Tria
         return servo.action(w.p.joints, pose, pose)
 
     player.run(hold, PREPOSE_CYCLES)
-    player.step(Action(hold(world).joints, beam=(setup.x, setup.y, setup.heading_deg)))
+    player.step(Action(hold(player.world).joints, beam=beam))
     player.run(hold, BEAM_WAIT_CYCLES)
     tip = dict(pose)
-    tip["rlj5"] = tip["llj5"] = math.radians(setup.tip_deg)
+    tip["rlj5"] = tip["llj5"] = math.radians(tip_deg)
     player.run(lambda w: None if w.fall.fallen else servo.action(w.p.joints, tip, tip), TIP_MAX_CYCLES)
-    if not world.fall.fallen:
-        raise AgentError(f"tipping the ankles to {setup.tip_deg:.0f}° did not make the robot fall")
+    if not player.world.fall.fallen:
+        raise AgentError(f"tipping the ankles to {tip_deg:.0f}° did not make the robot fall")
+
+
+def _trial(player: Player, truth: Truth, robot_type: int, side: str, setup: TrialSetup,
+           leg_bend: float) -> TrialResult:
+    """Crouch, beam, tip over on ``side``, get up, and judge from the ground truth."""
+    world = player.world
+    tip_over(player, robot_type, leg_bend, (setup.x, setup.y, setup.heading_deg), setup.tip_deg)
     landed = world.fall.side
     motion = GetUp(robot_type, landed or side, retries=GETUP_RETRIES, leg_bend=leg_bend)
     judge = _Judge(truth)

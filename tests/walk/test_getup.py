@@ -22,13 +22,13 @@ from agent.cli import main
 from agent.comm.connection import Connection
 from agent.comm.perception import Perception
 from agent.comm.trainer import AgentPose, MonitorState
+from agent.errors import AgentError
 from agent.model import joint_specs
 from agent.runtime import Player
-from agent.scenarios.getup import _Judge, trial_setups
+from agent.scenarios.getup import _Judge, tip_over, trial_setups
 from agent.settings import load_settings
-from agent.skills.action import Action
 from agent.skills.getup import GetUp, KeyFrame, crouch_pose, sequence
-from agent.skills.motion import CYCLE, Servo
+from agent.skills.motion import CYCLE
 from agent.world import World
 
 from ..servers import ServerUnderTest, xfail_on_rcss
@@ -82,22 +82,11 @@ def _leg_bend(robot_type: int) -> float:
 
 
 def _fall(player: Player, robot_type: int, side: str) -> None:
-    """Crouch, beam, tip over on ``side`` by driving the ankle pitch joints until the fall
-    detector reports the fall (the robot is still falling then, as after a fall while walking)."""
-    servo = Servo(robot_type)
-    pose = crouch_pose(robot_type, _leg_bend(robot_type))
-
-    def hold(w: World) -> Action:
-        return servo.action(w.p.joints, pose, pose)
-
-    player.run(hold, 40)
-    player.step(Action(hold(player.world).joints, beam=(-1.0, 0.0, 0.0)))
-    player.run(hold, 25)
-    tip = dict(pose)
-    tip["rlj5"] = tip["llj5"] = math.radians(75.0 if side == "front" else -45.0)
-    player.run(lambda w: None if w.fall.fallen else servo.action(w.p.joints, tip, tip), 100)
-    if not player.world.fall.fallen:
-        raise AssertionError("tipping the ankles did not make the robot fall")
+    """Crouch, beam, tip over on ``side`` until the fall detector reports the fall."""
+    try:
+        tip_over(player, robot_type, _leg_bend(robot_type), (-1.0, 0.0, 0.0), 75.0 if side == "front" else -45.0)
+    except AgentError as e:
+        raise AssertionError(str(e)) from None
 
 
 def _get_up(server: ServerUnderTest, robot_type: int, side: str,
